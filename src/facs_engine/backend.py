@@ -1,0 +1,73 @@
+"""Output back ends: the lifecycle every back end follows, and the runner that drives it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, ClassVar, Iterable
+
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from .errors import FacsError
+from .frame import Frame, SequenceInfo
+
+
+class NoOptions(BaseModel):
+    """A back end without options."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class Backend:
+    """Base class of back ends.
+
+    Lifecycle: ``start(info)`` once, ``frame(frame)`` for every frame in order, then ``finish(error)``
+    exactly once, also when a frame failed (``error`` is the exception, else None).
+    Subclasses set ``name``, ``description`` and ``Options`` (a pydantic model, extra="forbid").
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str] = ""
+    Options: ClassVar[type[BaseModel]] = NoOptions
+
+    def __init__(self, options: BaseModel, out: Path | None):
+        self.options = options
+        self.out = out
+
+    def start(self, info: SequenceInfo) -> None:
+        """Called once before the first frame."""
+
+    def frame(self, frame: Frame) -> None:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def finish(self, error: BaseException | None) -> None:
+        """Called once after the last frame, or after a failure."""
+
+    # -- helpers -----------------------------------------------------------------------------------
+    @classmethod
+    def parse_options(cls, settings: dict[str, Any]) -> BaseModel:
+        """Validate ``--set KEY=VALUE`` settings against ``Options``; a FacsError names each bad key."""
+        try:
+            return cls.Options.model_validate(settings)
+        except ValidationError as exc:
+            lines = []
+            for e in exc.errors():
+                key = ".".join(str(p) for p in e["loc"]) or "(options)"
+                msg = "unknown option" if e["type"] == "extra_forbidden" else e["msg"]
+                known = ", ".join(cls.Options.model_fields) or "none"
+                lines.append(f"backend {cls.name}: --set {key}: {msg} (options: {known})")
+            raise FacsError("\n".join(lines)) from None
+
+
+def run_backend(backend: Backend, info: SequenceInfo, frames: Iterable[Frame]) -> int:
+    """Drive one back end through its lifecycle; returns the number of frames delivered."""
+    backend.start(info)
+    count = 0
+    try:
+        for frame in frames:
+            backend.frame(frame)
+            count += 1
+    except BaseException as exc:
+        backend.finish(exc)
+        raise
+    backend.finish(None)
+    return count

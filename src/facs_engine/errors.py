@@ -1,0 +1,41 @@
+"""User-facing errors. A user error prints one line per problem and exits non-zero; a bug raises."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+
+class FacsError(Exception):
+    """A user error: bad input, a missing name, a back end that cannot run. Printed without a traceback."""
+
+    exit_code = 1
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One located problem in a data file: ``path:line:col: field.path: message`` (line, col 1-based)."""
+
+    path: str
+    line: int
+    col: int
+    field: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.path}:{self.line}:{self.col}"
+        return f"{where}: {self.field}: {self.message}" if self.field else f"{where}: {self.message}"
+
+
+class DataError(FacsError):
+    """One or more problems in data files (exit status 2)."""
+
+    exit_code = 2
+
+    def __init__(self, problems: list[Problem]):
+        self.problems = sorted(problems, key=lambda p: (p.path, p.line, p.col))
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+    @classmethod
+    def single(cls, path: str | Path, message: str, line: int = 1, col: int = 1, field: str = "") -> "DataError":
+        return cls([Problem(str(path), line, col, field, message)])

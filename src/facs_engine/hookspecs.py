@@ -1,0 +1,18 @@
+"""The plugin hooks of facs-engine (pluggy project name ``facs_engine``)."""
+
+from __future__ import annotations
+
+import pluggy
+
+hookspec = pluggy.HookspecMarker("facs_engine")
+hookimpl = pluggy.HookimplMarker("facs_engine")
+
+
+@hookspec
+def register_backends(register):
+    """Register output back ends: call ``register(BackendClass)`` for each."""
+
+
+@hookspec
+def register_actuators(register):
+    """Register actuator kinds: call ``register(ActuatorKindClass)`` for each."""

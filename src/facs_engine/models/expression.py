@@ -1,0 +1,118 @@
+"""Expression and timeline files: coordinated AUs, and how they play over time."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BeforeValidator, Discriminator, Field, StringConstraints, Tag, model_validator
+
+from ..intensity import parse_au_ref, parse_intensity
+from .common import SCHEMA_VERSION, Strict
+
+#: A 0..1 intensity, given as a number or a FACS letter A-E.
+Intensity = Annotated[float, BeforeValidator(parse_intensity), Field(description="0..1 or a FACS letter A-E")]
+
+
+def _au_key(v: object) -> object:
+    if isinstance(v, int) and not isinstance(v, bool):
+        v = str(v)
+    if isinstance(v, str):
+        ref, letter = parse_au_ref(v)
+        if letter is not None:
+            raise ValueError(f"{v!r}: put the intensity in the value (AU12: C), not in the key")
+        return str(ref)
+    return v
+
+
+#: An AU key: ``AU12`` (both sides), ``L12`` or ``R12`` (one side).
+AUKey = Annotated[str, BeforeValidator(_au_key)]
+Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_.-]+$")]
+
+
+class Expression(Strict):
+    """A named set of AUs with intensities, optionally built on other expressions.
+
+    The AUs of ``based_on`` are merged first (later ones win), then this file's AUs override them.
+    """
+
+    schema_version: Literal[1] = SCHEMA_VERSION
+    expression: Name = Field(description="the expression's name")
+    description: str = ""
+    based_on: list[Name] = Field(default_factory=list, description="expressions whose AUs this one starts from")
+    aus: dict[AUKey, Intensity] = Field(default_factory=dict, description="AU -> intensity")
+
+
+Ease = Literal["linear", "ease_in_out"]
+def _target_kind(v: object) -> str:
+    return "aus" if isinstance(v, dict) else "name"
+
+
+#: A segment's target: an expression name or explicit AU intensities.
+Target = Annotated[
+    Annotated[Name, Tag("name")] | Annotated[dict[AUKey, Intensity], Tag("aus")],
+    Discriminator(_target_kind),
+]
+
+
+class GoTo(Strict):
+    """Move from the current AU intensities to ``to`` over ``over`` seconds (round(over * fps) frames)."""
+
+    to: Target
+    over: float = Field(gt=0, description="seconds")
+    ease: Ease = "linear"
+
+
+class Hold(Strict):
+    """Keep the current intensities for ``hold`` seconds."""
+
+    hold: float = Field(gt=0, description="seconds")
+
+
+class Apex(Strict):
+    """A FACS event: onset to ``to``, hold at the apex, offset back to where it started."""
+
+    event: Target = Field(description="the apex state")
+    onset: float = Field(gt=0, description="seconds")
+    apex: float = Field(ge=0, description="seconds")
+    offset: float = Field(gt=0, description="seconds")
+    ease: Ease = "ease_in_out"
+
+
+def _segment_kind(v: object) -> str | None:
+    if isinstance(v, dict):
+        for key, kind in (("to", "goto"), ("hold", "hold"), ("event", "apex")):
+            if key in v:
+                return kind
+        return None
+    return {GoTo: "goto", Hold: "hold", Apex: "apex"}.get(type(v))
+
+
+#: A segment is told apart by its first key: ``to`` (GoTo), ``hold`` (Hold) or ``event`` (Apex).
+Segment = Annotated[
+    Annotated[GoTo, Tag("goto")] | Annotated[Hold, Tag("hold")] | Annotated[Apex, Tag("apex")],
+    Discriminator(
+        _segment_kind,
+        custom_error_type="segment_kind",
+        custom_error_message="a segment needs one of the keys 'to' (go to), 'hold' or 'event' (onset/apex/offset)",
+    ),
+]
+
+
+class Timeline(Strict):
+    """Segments played in order from ``start`` (neutral by default) at ``fps`` frames per second."""
+
+    schema_version: Literal[1] = SCHEMA_VERSION
+    timeline: Name = Field(description="the timeline's name")
+    description: str = ""
+    fps: float = Field(24.0, gt=0, le=1000, description="frames per second (the paper uses 24)")
+    start: Target = Field(default_factory=dict, description="the state before the first segment; {} is neutral")
+    segments: list[Segment] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _frames(self) -> "Timeline":
+        for k, seg in enumerate(self.segments):
+            for field in ("over", "hold", "onset", "offset"):
+                t = getattr(seg, field, None)
+                if t is not None and round(t * self.fps) < 1:
+                    raise ValueError(f"segments.{k}.{field}: {t:g} s is less than one frame at {self.fps:g} fps")
+        return self

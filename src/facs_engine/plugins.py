@@ -1,0 +1,106 @@
+"""The plugin manager: entry points (group ``facs_engine``), plugin folders, and the registries they fill."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.util
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+
+import pluggy
+
+from . import hookspecs
+from .errors import FacsError
+
+ENTRY_POINT_GROUP = "facs_engine"
+
+
+@dataclass(frozen=True)
+class Registered:
+    """A registered class and where it came from (for ``facs-engine backends``)."""
+
+    cls: type
+    source: str
+
+
+class Plugins:
+    """A plugin manager plus the back-end and actuator registries its hooks fill."""
+
+    def __init__(self, entry_points: bool = True):
+        self.pm = pluggy.PluginManager(ENTRY_POINT_GROUP)
+        self.pm.add_hookspecs(hookspecs)
+        from . import actuators
+
+        self.pm.register(actuators, name="facs_engine.actuators")
+        self._sources: dict[str, str] = {"facs_engine.actuators": "built-in (facs_engine.actuators)"}
+        if entry_points:
+            self._load_entry_points()
+
+    def _load_entry_points(self) -> None:
+        for dist in importlib.metadata.distributions():
+            for ep in dist.entry_points:
+                if ep.group != ENTRY_POINT_GROUP or self.pm.get_plugin(ep.name) is not None:
+                    continue
+                try:
+                    plugin = ep.load()
+                except Exception as exc:  # a broken third-party plugin must not hide the others
+                    raise FacsError(f"plugin {ep.name!r} ({ep.value}) from {dist.metadata['Name']} failed to load: {exc}")
+                self.pm.register(plugin, name=ep.name)
+                self._sources[ep.name] = f"entry point {ep.name} = {ep.value} ({dist.metadata['Name']} {dist.version})"
+
+    def register(self, plugin: object, name: str | None = None, source: str = "registered from Python") -> None:
+        """Register a plugin object (module or class with hook implementations)."""
+        name = self.pm.register(plugin, name=name)
+        self._sources[name] = source
+
+    def unregister(self, plugin: object) -> None:
+        self.pm.unregister(plugin)
+
+    def load_dir(self, folder: str | Path) -> list[str]:
+        """Import every ``*.py`` in ``folder`` as a plugin module; returns the names registered."""
+        folder = Path(folder)
+        if not folder.is_dir():
+            raise FacsError(f"--plugins-dir {folder}: not a folder")
+        names = []
+        for path in sorted(folder.glob("*.py")):
+            name = f"facs_engine_dir_plugin_{path.stem}"
+            spec = importlib.util.spec_from_file_location(name, path)
+            assert spec is not None and spec.loader is not None
+            module: ModuleType = importlib.util.module_from_spec(spec)
+            sys.modules[name] = module
+            try:
+                spec.loader.exec_module(module)
+            except Exception as exc:
+                del sys.modules[name]
+                raise FacsError(f"{path}: plugin failed to import: {type(exc).__name__}: {exc}") from None
+            if self.pm.get_plugin(name) is not None:
+                self.pm.unregister(name=name)
+            self.register(module, name=name, source=f"plugins dir {path}")
+            names.append(name)
+        return names
+
+    # -- registries ------------------------------------------------------------------------------
+    def _collect(self, hook_name: str) -> dict[str, Registered]:
+        found: dict[str, Registered] = {}
+        hook = getattr(self.pm.hook, hook_name)
+        for impl in hook.get_hookimpls():
+            source = self._sources.get(impl.plugin_name, impl.plugin_name)
+
+            def register(cls: type, _source: str = source) -> None:
+                key = getattr(cls, "name", None)
+                if not isinstance(key, str) or not key:
+                    raise FacsError(f"{_source}: registered class {cls!r} has no 'name'")
+                found[key] = Registered(cls, _source)
+
+            impl.function(register=register)
+        return found
+
+    def backends(self) -> dict[str, Registered]:
+        """Back-end name -> class and source."""
+        return self._collect("register_backends")
+
+    def actuator_kinds(self) -> dict[str, Registered]:
+        """Actuator kind name -> class and source."""
+        return self._collect("register_actuators")

@@ -1,0 +1,277 @@
+"""Compile a face and an AU library into a rig: AU intensities -> stretch factors -> posed vertices.
+
+The muscle part of the deformation is linear in the coefficients (b_ij depends only on rest positions),
+so it is compiled once into a sparse operator; a frame costs one sparse product plus the rotations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .actuators.base import ActuatorContext, FibreForm, FieldForm, NonlinearForm
+from .errors import FacsError
+from .face_mesh import FaceMesh, build_face_mesh
+from .intensity import AURef, parse_au_list
+from .jaw import JawRig
+from .lattice import LEFT, RIGHT
+from .models.action_unit import ROTATION_CHANNELS, ActionUnit
+from .models.face import FaceRig
+from .suggest import did_you_mean
+from .transforms import axis_angle_matrix
+
+_MIRROR = np.array([-1.0, 1.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A posed head.
+
+    vertices : (V, 3) float32 positions, cm; coefficients : (K,) float32 clamped stretch factors;
+    clamped : names of actuators whose summed c left [-1, d]; rotations : channel -> degrees.
+    """
+
+    vertices: np.ndarray
+    coefficients: np.ndarray
+    clamped: tuple[str, ...]
+    rotations: dict[str, float]
+
+
+class Rig:
+    """A face compiled against an AU library.
+
+    Attributes
+    ----------
+    mesh : FaceMesh
+    actuators : tuple[str, ...]
+        "zygomaticus_major.L", "zygomaticus_major.R", "procerus", ...; the order of coefficient vectors.
+    lower, upper : (K,) float32
+        Clamp bounds of each actuator's c: -1 and d.
+    au_numbers : tuple[int, ...]
+        The AUs the rig knows, the order of the intensity vectors.
+    """
+
+    def __init__(self, face: FaceRig, aus: dict[int, ActionUnit], actuator_kinds: dict | None = None):
+        if actuator_kinds is None:
+            from .plugins import Plugins
+
+            actuator_kinds = Plugins().actuator_kinds()
+        self.face = face
+        self.mesh: FaceMesh = build_face_mesh(face)
+        topo = self.mesh.skin
+        rest = self.mesh.rest[: topo.n_vertices]
+        self._rest32 = self.mesh.rest.astype(np.float32)
+        names: list[str] = []
+        lower: list[float] = []
+        upper: list[float] = []
+        w_rows, w_cols, w_data = [], [], []
+        vectors: list[np.ndarray] = []
+        owners: list[int] = []
+        f_rows, f_cols, f_data = [], [], []
+        self._nonlinear: list[tuple[int, NonlinearForm]] = []
+        self._base_index: dict[str, list[tuple[int, str]]] = {}
+        n_fibres = 0
+        for mname, mu in face.muscles.items():
+            if mu.kind not in actuator_kinds:
+                raise FacsError(f"muscle {mname}: unknown actuator kind {mu.kind!r}" + did_you_mean(mu.kind, actuator_kinds))
+            kind = actuator_kinds[mu.kind].cls()
+            params = kind.parse_params(mu.params)
+            bone = np.array([f.bone for f in mu.fibres], dtype=np.float64)
+            skin = np.array([f.skin for f in mu.fibres], dtype=np.float64)
+            if mu.side == "midline":
+                sides = [("M", mname, bone, skin)]
+            else:
+                sides = [("L", f"{mname}.L", bone, skin), ("R", f"{mname}.R", bone * _MIRROR, skin * _MIRROR)]
+            for side, aname, b, s in sides:
+                if side == "M":
+                    verts = np.unique(
+                        np.concatenate(
+                            [topo.block_vertices(mu.block.rows, mu.block.cols, LEFT), topo.block_vertices(mu.block.rows, mu.block.cols, RIGHT)]
+                        )
+                    )
+                else:
+                    verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
+                k = len(names)
+                names.append(aname)
+                lower.append(-1.0)
+                upper.append(mu.max_stretch)
+                self._base_index.setdefault(mname, []).append((k, side))
+                form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params))
+                if isinstance(form, FibreForm):
+                    wk = np.asarray(form.weights)
+                    r, c = np.nonzero(wk)
+                    w_rows.append(verts[r])
+                    w_cols.append(c + n_fibres)
+                    w_data.append(wk[r, c])
+                    vectors.append(np.asarray(form.vectors, dtype=np.float64))
+                    owners += [k] * wk.shape[1]
+                    n_fibres += wk.shape[1]
+                elif isinstance(form, FieldForm):
+                    fld = np.asarray(form.field, dtype=np.float64)
+                    r3 = (verts[:, None] * 3 + np.arange(3)[None, :]).ravel()
+                    f_rows.append(r3)
+                    f_cols.append(np.full(len(r3), k))
+                    f_data.append(fld.ravel())
+                elif isinstance(form, NonlinearForm):
+                    self._nonlinear.append((k, form))
+                else:
+                    raise TypeError(f"actuator kind {mu.kind!r} returned {type(form).__name__}")
+        self.actuators = tuple(names)
+        self.lower = np.asarray(lower, dtype=np.float32)
+        self.upper = np.asarray(upper, dtype=np.float32)
+        V = topo.n_vertices
+        cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt)  # noqa: E731
+        #: (V_skin, F) float32 bending weights b_ij of every fibre (eq. 5), block-restricted.
+        self.weights = sp.csr_matrix(
+            (cat(w_data, np.float32), (cat(w_rows, np.int64), cat(w_cols, np.int64))), shape=(V, n_fibres)
+        )
+        #: (F, 3) float32 muscle vectors m_i (eq. 3); (F,) owning actuator of each fibre.
+        self.vectors = np.concatenate(vectors).astype(np.float32) if vectors else np.zeros((0, 3), np.float32)
+        self.fibre_owner = np.asarray(owners, dtype=np.int64)
+        self.fields = (
+            sp.csr_matrix((cat(f_data, np.float32), (cat(f_rows, np.int64), cat(f_cols, np.int64))), shape=(3 * V, len(names)))
+            if f_data
+            else None
+        )
+        self.jaw = JawRig.compile(face.jaw, topo) if face.jaw is not None else None
+        self._compile_aus(aus)
+        self._parts_by_attach = {}
+        for p in self.mesh.parts:
+            self._parts_by_attach.setdefault(p.attach, []).append(p)
+
+    # -- AU table ----------------------------------------------------------------------------------
+    def _compile_aus(self, aus: dict[int, ActionUnit]) -> None:
+        self.au_numbers = tuple(sorted(aus))
+        self.action_units = {n: aus[n] for n in self.au_numbers}
+        K, A = len(self.actuators), len(self.au_numbers)
+        # c = left_table @ u_left + right_table @ u_right; midline muscles take the mean of both sides.
+        self._left = np.zeros((K, A), dtype=np.float64)
+        self._right = np.zeros((K, A), dtype=np.float64)
+        self._rot = np.zeros((A, len(ROTATION_CHANNELS)), dtype=np.float64)
+        #: AU number -> muscles it drives that this face lacks; such an AU cannot be posed on this face.
+        self.unavailable: dict[int, list[str]] = {}
+        for a, n in enumerate(self.au_numbers):
+            au = aus[n]
+            for mname, w in au.muscles.items():
+                if mname not in self._base_index:
+                    self.unavailable.setdefault(n, []).append(mname)
+                    continue
+                for k, side in self._base_index[mname]:
+                    if side == "L":
+                        self._left[k, a] += w
+                    elif side == "R":
+                        self._right[k, a] += w
+                    else:
+                        self._left[k, a] += w / 2
+                        self._right[k, a] += w / 2
+            self._rot[a] = [getattr(au.rotations, ch) for ch in ROTATION_CHANNELS]
+
+    def intensity_vectors(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray]:
+        """(A,) left and right intensity vectors from AU intensities; a bilateral AU adds to both sides."""
+        index = {n: a for a, n in enumerate(self.au_numbers)}
+        left = np.zeros(len(index))
+        right = np.zeros(len(index))
+        for ref, v in intensities.items():
+            if ref.number not in index:
+                known = [f"AU{n}" for n in self.au_numbers]
+                raise FacsError(f"unknown AU {ref}" + did_you_mean(f"AU{ref.number}", known))
+            if v and ref.number in self.unavailable:
+                missing = ", ".join(self.unavailable[ref.number])
+                raise FacsError(f"{ref} drives muscle(s) {missing}, which face {self.face.face!r} does not have")
+            a = index[ref.number]
+            if ref.side in ("", "L"):
+                left[a] += v
+            if ref.side in ("", "R"):
+                right[a] += v
+        return left, right
+
+    def coefficients(self, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+        """(K,) float64 summed, unclamped stretch factors for per-side AU intensity vectors."""
+        return self._left @ left + self._right @ right
+
+    def rotations(self, left: np.ndarray, right: np.ndarray) -> dict[str, float]:
+        """Rotation channels in degrees (rotations are midline: the mean of both sides' intensities)."""
+        values = ((left + right) / 2) @ self._rot
+        return {ch: float(v) for ch, v in zip(ROTATION_CHANNELS, values)}
+
+    def clamp(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Clamped (K,) float32 coefficients and a (K,) bool mask of the ones that were out of [-1, d]."""
+        out = np.clip(c, self.lower, self.upper).astype(np.float32)
+        return out, np.abs(out - c) > 1e-7
+
+    # -- deformation -------------------------------------------------------------------------------
+    def deform(self, c: np.ndarray, rotations: dict[str, float] | None = None) -> np.ndarray:
+        """(V, 3) float32 vertices for clamped coefficients ``c`` (K,) and rotation channels (degrees)."""
+        rot = rotations or {}
+        V = self.mesh.n_skin
+        out = self._rest32.copy()
+        skin = out[:V]
+        c = np.asarray(c, dtype=np.float32)
+        if len(self.fibre_owner):
+            skin += self.weights @ (self.vectors * c[self.fibre_owner, None])
+        if self.fields is not None:
+            skin += (self.fields @ c).reshape(V, 3)
+        for k, form in self._nonlinear:
+            if c[k] != 0.0:
+                form.apply(skin, float(c[k]))
+        jaw = rot.get("jaw", 0.0)
+        if self.jaw is not None and jaw:
+            self.jaw.apply(skin, jaw)
+            for p in self._parts_by_attach.get("jaw", ()):
+                s, e = p.vertices
+                out[s:e] = self.jaw.rotate(out[s:e], jaw)
+        yaw, pitch = rot.get("eyes_yaw", 0.0), rot.get("eyes_pitch", 0.0)
+        if yaw or pitch:
+            R = axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(yaw)) @ axis_angle_matrix(
+                np.array([1.0, 0, 0]), -np.radians(pitch)
+            )
+            for p in self._parts_by_attach.get("eye", ()):
+                s, e = p.vertices
+                out[s:e] = ((out[s:e] - p.pivot) @ R.T + p.pivot).astype(np.float32)
+        hy, hp, hr = rot.get("head_yaw", 0.0), rot.get("head_pitch", 0.0), rot.get("head_roll", 0.0)
+        if (hy or hp or hr) and self.face.neck is not None:
+            R = (
+                axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(hy))
+                @ axis_angle_matrix(np.array([1.0, 0, 0]), -np.radians(hp))
+                @ axis_angle_matrix(np.array([0, 0, 1.0]), -np.radians(hr))
+            )
+            pivot = np.asarray(self.face.neck.pivot)
+            out[:] = ((out - pivot) @ R.T + pivot).astype(np.float32)
+        return out
+
+    def solve(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:
+        """AU intensities -> (clamped c (K,) float32, clamped mask (K,) bool, summed c (K,), rotations).
+
+        AUs driving the same muscle are summed, then clamped to [-1, d]; the jaw is clamped to
+        0..max_open_deg.
+        """
+        left, right = self.intensity_vectors(intensities)
+        raw = self.coefficients(left, right)
+        c, mask = self.clamp(raw)
+        rot = self.rotations(left, right)
+        if self.jaw is not None:
+            rot["jaw"] = min(max(rot["jaw"], 0.0), self.jaw.max_open_deg)
+        return c, mask, raw, rot
+
+    def pose(self, intensities: dict[AURef, float] | str) -> Pose:
+        """Pose the head at AU intensities (a dict or inline text such as ``"AU6+AU12C"``)."""
+        if isinstance(intensities, str):
+            intensities = parse_au_list(intensities)
+        c, mask, _, rot = self.solve(intensities)
+        names = tuple(self.actuators[k] for k in np.flatnonzero(mask))
+        return Pose(self.deform(c, rot), c, names, rot)
+
+    @property
+    def rest(self) -> np.ndarray:
+        """(V, 3) float32 rest positions."""
+        return self._rest32.copy()
+
+    def landmark(self, vertices: np.ndarray, name: str) -> np.ndarray:
+        """(3,) position of landmark ``name`` ("mouth_corner.L", "mouth_corner.R" or a midline name)."""
+        base, _, side = name.partition(".")
+        if base not in self.face.landmarks:
+            raise FacsError(f"unknown landmark {name!r}" + did_you_mean(base, self.face.landmarks))
+        lm = self.face.landmarks[base]
+        return vertices[self.mesh.skin.index(lm.row, lm.col, side or LEFT)]

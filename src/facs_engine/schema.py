@@ -1,0 +1,33 @@
+"""JSON Schemas of the data files (for editors and other tools), generated from the pydantic models."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .library import KIND_KEYS
+
+
+def schemas() -> dict[str, str]:
+    """File name -> JSON text of each data-file schema."""
+    out = {}
+    for kind, model in KIND_KEYS.items():
+        schema = model.model_json_schema()
+        schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+        schema["$id"] = f"https://facs-engine.invalid/schema/{kind}.schema.json"
+        out[f"{kind}.schema.json"] = json.dumps(schema, indent=2, sort_keys=True) + "\n"
+    return out
+
+
+def write_schemas(folder: str | Path) -> list[Path]:
+    """Write every schema into ``folder``; returns the paths written."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, text in schemas().items():
+        path = folder / name
+        tmp = path.with_name(f".{name}.tmp")
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(path)
+        written.append(path)
+    return written

@@ -1,0 +1,145 @@
+"""Back ends and actuator kinds as plugins: registered from a test module and from a plugins folder."""
+
+import textwrap
+
+import numpy as np
+import pytest
+
+from facs_engine.actuators.base import ActuatorKind, FieldForm
+from facs_engine.api import render
+from facs_engine.backend import Backend
+from facs_engine.errors import FacsError
+from facs_engine.hookspecs import hookimpl
+from facs_engine.plugins import Plugins
+
+
+class Recorder(Backend):
+    name = "recorder"
+    description = "keeps every frame in memory"
+    seen: list = []
+    events: list = []
+
+    def start(self, info):
+        Recorder.events.append(("start", info.frame_count))
+
+    def frame(self, frame):
+        Recorder.seen.append(frame)
+
+    def finish(self, error):
+        Recorder.events.append(("finish", error))
+
+
+class RecorderPlugin:
+    @hookimpl
+    def register_backends(self, register):
+        register(Recorder)
+
+
+@pytest.fixture
+def plugins():
+    Recorder.seen, Recorder.events = [], []
+    p = Plugins(entry_points=False)
+    plugin = RecorderPlugin()
+    p.register(plugin, source="test module")
+    yield p
+    p.unregister(plugin)
+    assert "recorder" not in p.backends()
+
+
+def test_backend_registered_from_a_test_module_gets_every_frame(plugins, tiny_library, tmp_path):
+    assert plugins.backends()["recorder"].source == "test module"
+    result = render("wave", backend="recorder", out=tmp_path / "o", face="tiny", library=tiny_library, plugins=plugins)
+    assert result.frames == 12 + 6 + 6
+    assert [f.index for f in Recorder.seen] == list(range(24))
+    assert Recorder.events == [("start", 24), ("finish", None)]
+    assert Recorder.seen[11].intensities == {"AU1": 0.6, "AU4": 0.5}
+
+
+def test_finish_is_called_on_error(plugins, tiny_library, tmp_path):
+    def boom(self, frame):
+        if frame.index == 3:
+            raise RuntimeError("disk full")
+
+    Recorder.frame = boom
+    try:
+        with pytest.raises(RuntimeError):
+            render("wave", backend="recorder", out=tmp_path, face="tiny", library=tiny_library, plugins=plugins)
+    finally:
+        del Recorder.frame
+    assert Recorder.events[-1][0] == "finish" and isinstance(Recorder.events[-1][1], RuntimeError)
+
+
+def test_backend_from_a_plugins_folder(tmp_path, tiny_library):
+    folder = tmp_path / "myplugins"
+    folder.mkdir()
+    (folder / "counter.py").write_text(
+        textwrap.dedent(
+            """
+            from facs_engine.backend import Backend
+            from facs_engine.hookspecs import hookimpl
+            from pydantic import BaseModel, ConfigDict
+
+            class Options(BaseModel):
+                model_config = ConfigDict(extra="forbid")
+                label: str = "x"
+
+            class Counter(Backend):
+                name = "counter"
+                Options = Options
+                indices = []
+
+                def frame(self, frame):
+                    Counter.indices.append((self.options.label, frame.index, frame.vertices.shape))
+
+            @hookimpl
+            def register_backends(register):
+                register(Counter)
+            """
+        )
+    )
+    p = Plugins(entry_points=False)
+    p.load_dir(folder)
+    reg = p.backends()["counter"]
+    assert str(folder / "counter.py") in reg.source
+    render("grin", backend="counter", out=tmp_path, face="tiny", library=tiny_library, plugins=p, options={"label": "L"})
+    assert len(reg.cls.indices) == 1 and reg.cls.indices[0][:2] == ("L", 0)
+    with pytest.raises(FacsError, match="--set colour: unknown option"):
+        render("grin", backend="counter", out=tmp_path, face="tiny", library=tiny_library, plugins=p, options={"colour": 1})
+
+
+def test_broken_plugin_folder_is_a_user_error(tmp_path):
+    (tmp_path / "bad.py").write_text("raise ImportError('nope')\n")
+    with pytest.raises(FacsError, match="bad.py: plugin failed to import"):
+        Plugins(entry_points=False).load_dir(tmp_path)
+
+
+class Puff(ActuatorKind):
+    """A test kind: pushes every block point along +z by its c (a FieldForm)."""
+
+    name = "puff"
+
+    def compile(self, ctx):
+        f = np.zeros((len(ctx.vertices), 3))
+        f[:, 2] = 1.0
+        return FieldForm(f)
+
+
+class PuffPlugin:
+    @hookimpl
+    def register_actuators(self, register):
+        register(Puff)
+
+
+def test_actuator_kind_plugin(tiny_face):
+    from facs_engine.models.action_unit import ActionUnit
+    from facs_engine.rig import Rig
+
+    p = Plugins(entry_points=False)
+    p.register(PuffPlugin())
+    face = tiny_face.model_copy(
+        update={"muscles": {**tiny_face.muscles, "cheek_puller": tiny_face.muscles["cheek_puller"].model_copy(update={"kind": "puff"})}}
+    )
+    rig = Rig(face, {1: ActionUnit(au=1, name="Puff", muscles={"cheek_puller": 0.5})}, p.actuator_kinds())
+    v = rig.pose("L1").vertices
+    moved = np.flatnonzero(np.linalg.norm(v - rig.rest, axis=1) > 0)
+    assert len(moved) and np.allclose((v - rig.rest)[moved], [0, 0, 0.5])

@@ -1,0 +1,154 @@
+"""The compiled rig: operator equals the formula, symmetry, sides, clamping, jaw, eyes."""
+
+import numpy as np
+import pytest
+
+from facs_engine.actuators.muscle import displacement
+from facs_engine.intensity import AURef
+from facs_engine.models.action_unit import ActionUnit
+from facs_engine.models.face import FaceRig
+from facs_engine.plugins import Plugins
+from facs_engine.rig import Rig
+
+from conftest import tiny_face_dict
+
+KINDS = Plugins(entry_points=False).actuator_kinds()
+AUS = {
+    1: ActionUnit(au=1, name="Cheek", muscles={"cheek_puller": -0.6}),
+    2: ActionUnit(au=2, name="Stretch", muscles={"cheek_puller": 0.5}),
+    4: ActionUnit(au=4, name="Brow", muscles={"brow_midline": -0.8}),
+    26: ActionUnit(au=26, name="Jaw Drop", rotations={"jaw": 20}),
+    61: ActionUnit(au=61, name="Eyes Left", rotations={"eyes_yaw": 30}),
+}
+
+
+@pytest.fixture
+def rig(tiny_face):
+    return Rig(tiny_face, AUS, KINDS)
+
+
+def skin(rig, v):
+    return v[: rig.mesh.n_skin]
+
+
+def test_operator_matches_formula(rig, tiny_face):
+    mu = tiny_face.muscles["cheek_puller"]
+    pose = rig.pose({AURef(1, "L"): 1.0})
+    topo = rig.mesh.skin
+    verts = topo.block_vertices(mu.block.rows, mu.block.cols, "L")
+    rest = rig.mesh.rest[: topo.n_vertices]
+    bone = np.array([f.bone for f in mu.fibres])
+    sk = np.array([f.skin for f in mu.fibres])
+    expected = rest.copy()
+    expected[verts] += displacement(rest[verts], bone, sk, mu.radius, -0.6)
+    assert np.abs(skin(rig, pose.vertices) - expected).max() < 1e-5
+
+
+def test_point_outside_block_never_moves(rig, tiny_face):
+    mu = tiny_face.muscles["cheek_puller"]
+    pose = rig.pose({AURef(1): 1.0, AURef(4): 1.0})
+    moved = np.linalg.norm(skin(rig, pose.vertices) - skin(rig, rig.rest), axis=1) > 0
+    topo = rig.mesh.skin
+    inside = np.zeros(topo.n_vertices, bool)
+    for side in "LR":
+        inside[topo.block_vertices(mu.block.rows, mu.block.cols, side)] = True
+        b = tiny_face.muscles["brow_midline"].block
+        inside[topo.block_vertices(b.rows, b.cols, side)] = True
+    assert moved.any()
+    assert not moved[~inside].any()
+
+
+def test_bilateral_au_keeps_symmetry(rig):
+    v = skin(rig, rig.pose("AU1+AU4").vertices).astype(np.float64)
+    mirror = rig.mesh.skin.mirror
+    assert np.abs(v[mirror] * [-1, 1, 1] - v).max() < 1e-6
+    assert np.abs(v - skin(rig, rig.rest)).max() > 0.1
+
+
+def test_unilateral_au_moves_one_side_only(rig):
+    v = skin(rig, rig.pose("L1").vertices)
+    moved = np.linalg.norm(v - skin(rig, rig.rest), axis=1) > 0
+    side = rig.mesh.skin.side
+    assert moved[side == 1].any()
+    assert not moved[side == -1].any()
+
+
+def test_contraction_and_extension_limits(rig):
+    rest = skin(rig, rig.rest)
+    k = rig.actuators.index("cheek_puller.L")
+    full = np.zeros(len(rig.actuators), np.float32)
+    full[k] = -1.0
+    contracted = skin(rig, rig.deform(full)) - rest
+    full[k] = 0.5  # d
+    extended = skin(rig, rig.deform(full)) - rest
+    assert np.allclose(extended, -0.5 * contracted, atol=1e-5)
+
+
+def test_summed_coefficients_clamp(rig):
+    # AU1 gives -0.6 and AU2 +0.5 on the same muscle: they sum to -0.1, no clamp.
+    pose = rig.pose("AU1+AU2")
+    k = rig.actuators.index("cheek_puller.L")
+    assert pose.coefficients[k] == pytest.approx(-0.1)
+    assert pose.clamped == ()
+    # Two AU2s at full on one side (bilateral + L) ask for c = 1.0 > d = 0.5: clamped and reported.
+    pose = rig.pose({AURef(2): 1.0, AURef(2, "L"): 1.0})
+    assert pose.coefficients[k] == pytest.approx(0.5)
+    assert pose.clamped == ("cheek_puller.L",)
+
+
+def test_midline_muscle_takes_mean_of_sides(rig):
+    k = rig.actuators.index("brow_midline")
+    assert rig.pose("AU4").coefficients[k] == pytest.approx(-0.8)
+    assert rig.pose("L4").coefficients[k] == pytest.approx(-0.4)
+
+
+def test_jaw_opens_block_and_clamps(rig, tiny_face):
+    v = skin(rig, rig.pose("AU26").vertices)
+    rest = skin(rig, rig.rest)
+    chin = rig.mesh.skin.index(tiny_face.landmarks["chin"].row, 0)
+    assert v[chin, 1] < rest[chin, 1] - 0.5  # the chin drops
+    jaw = rig.jaw
+    outside = np.setdiff1d(np.arange(len(rest)), jaw.vertices)
+    assert np.array_equal(v[outside], rest[outside])
+    # Distance to the jaw axis is kept (it is a rotation).
+    d0 = np.linalg.norm(np.cross(rest[jaw.vertices] - jaw.pivot, jaw.axis), axis=1)
+    d1 = np.linalg.norm(np.cross(v[jaw.vertices] - jaw.pivot, jaw.axis), axis=1)
+    assert np.allclose(d0, d1, atol=1e-4)
+    huge = Rig(tiny_face, {26: ActionUnit(au=26, name="j", rotations={"jaw": 80})}, KINDS)
+    assert huge.pose("AU26").rotations["jaw"] == tiny_face.jaw.max_open_deg
+
+
+def test_eyes_rotate_about_their_centres(rig):
+    pose = rig.pose("AU61")
+    for name in ("eye.L", "eye.R"):
+        part = rig.mesh.part(name)
+        s, e = part.vertices
+        before = rig.rest[s:e]
+        after = pose.vertices[s:e]
+        r0 = np.linalg.norm(before - part.pivot, axis=1)
+        r1 = np.linalg.norm(after - part.pivot, axis=1)
+        assert np.allclose(r0, r1, atol=1e-4)
+        front = np.argmax(before[:, 2])
+        assert after[front, 0] > before[front, 0] + 0.3  # looks toward the face's left (+x)
+
+
+def test_same_inputs_same_bytes(rig):
+    a = rig.pose("AU1C+L2:0.3+AU26").vertices
+    b = rig.pose("AU1C+L2:0.3+AU26").vertices
+    assert a.tobytes() == b.tobytes()
+
+
+def test_unknown_au_is_a_user_error(rig):
+    from facs_engine.errors import FacsError
+
+    with pytest.raises(FacsError, match="AU3"):
+        rig.pose("AU3")
+
+
+def test_au_naming_a_missing_muscle(tiny_face):
+    from facs_engine.errors import FacsError
+
+    rig = Rig(tiny_face, {9: ActionUnit(au=9, name="x", muscles={"nope": -1}), **AUS}, KINDS)
+    rig.pose("AU1")  # the other AUs still work on this face
+    with pytest.raises(FacsError, match="nope"):
+        rig.pose("AU9")
