@@ -69,11 +69,16 @@ class SkinTopology:
 
     def block_vertices(self, rows: tuple[int, int], cols: tuple[int, int], side: str) -> np.ndarray:
         """(K,) int32 vertex indices of a lattice block on one side (midline columns included once)."""
-        r = np.arange(rows[0], rows[1] + 1)
-        c = np.arange(cols[0], cols[1] + 1)
-        rr, cc = np.meshgrid(r, c, indexing="ij")
-        idx = [self.index(int(i), int(j), side) for i, j in zip(rr.ravel(), cc.ravel())]
-        return np.asarray(idx, dtype=np.int32)
+        n, m = self.n_rows, self.n_cols
+        if not (0 <= rows[0] <= rows[1] < n and 0 <= cols[0] <= cols[1] < m):
+            raise IndexError(f"block rows {list(rows)} cols {list(cols)} is outside the {n}x{m} lattice")
+        rr, cc = np.meshgrid(np.arange(rows[0], rows[1] + 1), np.arange(cols[0], cols[1] + 1), indexing="ij")
+        rr, cc = rr.ravel(), cc.ravel()
+        idx = rr * m + cc
+        if side != LEFT:
+            interior = (cc > 0) & (cc < m - 1)
+            idx = np.where(interior, n * m + rr * (m - 2) + cc - 1, idx)
+        return idx.astype(np.int32)
 
 
 def build_topology(n: int, m: int) -> SkinTopology:

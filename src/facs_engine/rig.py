@@ -17,6 +17,7 @@ from .face_mesh import FaceMesh, build_face_mesh
 from .intensity import AURef, parse_au_list
 from .jaw import JawRig
 from .lattice import LEFT, RIGHT
+from .operator import DisplacementOperator
 from .models.action_unit import ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
 from .suggest import did_you_mean
@@ -66,13 +67,10 @@ class Rig:
         names: list[str] = []
         lower: list[float] = []
         upper: list[float] = []
-        w_rows, w_cols, w_data = [], [], []
-        vectors: list[np.ndarray] = []
-        owners: list[int] = []
         f_rows, f_cols, f_data = [], [], []
         self._nonlinear: list[tuple[int, NonlinearForm]] = []
         self._base_index: dict[str, list[tuple[int, str]]] = {}
-        n_fibres = 0
+        self.n_fibres = 0
         for mname, mu in face.muscles.items():
             if mu.kind not in actuator_kinds:
                 raise FacsError(f"muscle {mname}: unknown actuator kind {mu.kind!r}" + did_you_mean(mu.kind, actuator_kinds))
@@ -100,20 +98,17 @@ class Rig:
                 self._base_index.setdefault(mname, []).append((k, side))
                 form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params))
                 if isinstance(form, FibreForm):
-                    wk = np.asarray(form.weights)
-                    r, c = np.nonzero(wk)
-                    w_rows.append(verts[r])
-                    w_cols.append(c + n_fibres)
-                    w_data.append(wk[r, c])
-                    vectors.append(np.asarray(form.vectors, dtype=np.float64))
-                    owners += [k] * wk.shape[1]
-                    n_fibres += wk.shape[1]
+                    # Fibres of one muscle share its c, so their fields sum into one operator column.
+                    fld = np.asarray(form.weights, dtype=np.float64) @ np.asarray(form.vectors, dtype=np.float64)
+                    self.n_fibres += len(form.vectors)
                 elif isinstance(form, FieldForm):
                     fld = np.asarray(form.field, dtype=np.float64)
-                    r3 = (verts[:, None] * 3 + np.arange(3)[None, :]).ravel()
+                if isinstance(form, (FibreForm, FieldForm)):
+                    nz = np.flatnonzero(np.any(fld != 0.0, axis=1))
+                    r3 = (verts[nz, None].astype(np.int64) * 3 + np.arange(3)[None, :]).ravel()
                     f_rows.append(r3)
                     f_cols.append(np.full(len(r3), k))
-                    f_data.append(fld.ravel())
+                    f_data.append(fld[nz].ravel())
                 elif isinstance(form, NonlinearForm):
                     self._nonlinear.append((k, form))
                 else:
@@ -123,17 +118,11 @@ class Rig:
         self.upper = np.asarray(upper, dtype=np.float32)
         V = topo.n_vertices
         cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt)  # noqa: E731
-        #: (V_skin, F) float32 bending weights b_ij of every fibre (eq. 5), block-restricted.
-        self.weights = sp.csr_matrix(
-            (cat(w_data, np.float32), (cat(w_rows, np.int64), cat(w_cols, np.int64))), shape=(V, n_fibres)
-        )
-        #: (F, 3) float32 muscle vectors m_i (eq. 3); (F,) owning actuator of each fibre.
-        self.vectors = np.concatenate(vectors).astype(np.float32) if vectors else np.zeros((0, 3), np.float32)
-        self.fibre_owner = np.asarray(owners, dtype=np.int64)
-        self.fields = (
-            sp.csr_matrix((cat(f_data, np.float32), (cat(f_rows, np.int64), cat(f_cols, np.int64))), shape=(3 * V, len(names)))
-            if f_data
-            else None
+        #: The linear part of the deformation (eq. 4 for every muscle, and any other linear kind).
+        self.operator = DisplacementOperator(
+            sp.csr_matrix(
+                (cat(f_data, np.float32), (cat(f_rows, np.int64), cat(f_cols, np.int64))), shape=(3 * V, len(names))
+            )
         )
         self.jaw = JawRig.compile(face.jaw, topo) if face.jaw is not None else None
         self._compile_aus(aus)
@@ -209,10 +198,8 @@ class Rig:
         out = self._rest32.copy()
         skin = out[:V]
         c = np.asarray(c, dtype=np.float32)
-        if len(self.fibre_owner):
-            skin += self.weights @ (self.vectors * c[self.fibre_owner, None])
-        if self.fields is not None:
-            skin += (self.fields @ c).reshape(V, 3)
+        if self.operator.nnz:
+            self.operator.accumulate(c, skin)
         for k, form in self._nonlinear:
             if c[k] != 0.0:
                 form.apply(skin, float(c[k]))

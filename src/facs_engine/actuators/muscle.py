@@ -24,8 +24,13 @@ def bending(points: np.ndarray, skin: np.ndarray, radius: float) -> np.ndarray:
 
     1 at the skin point, cos(pi/4) at a/2, 0 at and beyond a.
     """
-    r = np.linalg.norm(np.asarray(points, float)[:, None, :] - np.asarray(skin, float)[None, :, :], axis=-1)
-    return np.where(r <= radius, np.cos(np.minimum(r / radius, 1.0) * (np.pi / 2)), 0.0)
+    points = np.asarray(points, dtype=np.float64)
+    skin = np.asarray(skin, dtype=np.float64).reshape(-1, 3)
+    out = np.empty((len(points), len(skin)))
+    for i, s in enumerate(skin):  # one fibre at a time keeps memory at (K,), not (K, F, 3)
+        r = np.linalg.norm(points - s, axis=1)
+        out[:, i] = np.where(r <= radius, np.cos(np.minimum(r / radius, 1.0) * (np.pi / 2)), 0.0)
+    return out
 
 
 def displacement(points: np.ndarray, bone: np.ndarray, skin: np.ndarray, radius: float, c: float) -> np.ndarray:
