@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from . import __version__
+from . import __version__  # noqa: F401
 from .errors import DataError, FacsError
 
 
@@ -28,11 +28,13 @@ def _settings(pairs: Sequence[str]) -> dict[str, object]:
     return out
 
 
-def _parser() -> argparse.ArgumentParser:
+def _parser(plugins=None) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="facs-engine", description="Animate a human face from FACS action units.")
     p.add_argument("--version", action="version", version=f"facs-engine {__version__}")
     p.add_argument("--plugins-dir", action="append", default=[], metavar="DIR", help="load plugins from *.py in DIR")
     sub = p.add_subparsers(dest="command", required=True)
+    if plugins is not None:
+        plugins.pm.hook.register_commands(subparsers=sub)
 
     r = sub.add_parser("render", help="render a timeline, an expression or inline AUs to a back end")
     r.add_argument("target", nargs="?", help="timeline or expression name, a .yaml file, or AUs like 'AU6+AU12C'")
@@ -60,9 +62,16 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    # Plugins (and --plugins-dir) first: they may add subcommands.
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--plugins-dir", action="append", default=[])
+    known, _ = pre.parse_known_args(argv)
     try:
-        return _run(args)
+        plugins = _plugins(known.plugins_dir)
+        args = _parser(plugins).parse_args(argv)
+        if hasattr(args, "run"):
+            return int(args.run(args) or 0)
+        return _run(args, plugins)
     except DataError as exc:
         for problem in exc.problems:
             print(problem, file=sys.stderr)
@@ -75,11 +84,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
-def _plugins(args):
+def _plugins(folders):
     from .api import default_plugins
 
     plugins = default_plugins()
-    for folder in args.plugins_dir:
+    for folder in folders:
         plugins.load_dir(folder)
     return plugins
 
@@ -93,7 +102,7 @@ def _face_arg(face: str | None, extra: list) -> str | None:
         if not path.is_file():
             raise FacsError(f"--face {face}: no such file")
         extra.append(path)
-        tree = read_document(path).tree
+        tree = read_document(path).data
         name = tree.get("face") if isinstance(tree, dict) else None
         if not isinstance(name, str):
             raise DataError.single(path, "not a face file (no 'face:' name)")
@@ -101,8 +110,7 @@ def _face_arg(face: str | None, extra: list) -> str | None:
     return face
 
 
-def _run(args) -> int:
-    plugins = _plugins(args)
+def _run(args, plugins) -> int:
     if args.command == "render":
         from .api import render
 

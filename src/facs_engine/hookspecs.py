@@ -16,3 +16,8 @@ def register_backends(register):
 @hookspec
 def register_actuators(register):
     """Register actuator kinds: call ``register(ActuatorKindClass)`` for each."""
+
+
+@hookspec
+def register_commands(subparsers):
+    """Add CLI subcommands: ``p = subparsers.add_parser(...)``; ``p.set_defaults(run=fn)`` with ``fn(args) -> int``."""

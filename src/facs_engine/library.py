@@ -93,7 +93,7 @@ class Library:
     def _add(self, path: Path, root: int, problems: list[Problem]) -> None:
         doc = read_document(path)
         self.files.append(path)
-        tree = doc.tree
+        tree = doc.data
         if not isinstance(tree, dict):
             raise DataError.single(path, "expected a mapping with one of the keys face, au, expression or timeline")
         kinds = [k for k in KIND_KEYS if k in tree]

@@ -19,10 +19,19 @@ _UNION_TAGS = {"goto", "hold", "apex", "name", "aus", "eye", "teeth", "function-
 
 @dataclass
 class Document:
-    """A parsed YAML file: the round-trip tree (with positions) and its path."""
+    """A parsed YAML file: plain ``data`` (fast C parse) and, on demand, the round-trip ``tree``
+    with positions, which only a problem report needs."""
 
     path: Path
-    tree: Any
+    data: Any
+    text: str = ""
+    _tree: Any = None
+
+    @property
+    def tree(self) -> Any:
+        if self._tree is None:
+            self._tree = YAML(typ="rt").load(self.text)
+        return self._tree
 
     def locate(self, loc: Iterable[Any], at_key: bool = False) -> tuple[int, int, str]:
         """Best position and dotted field path for a location (a pydantic ``loc`` or our own tuple).
@@ -71,7 +80,7 @@ def _has_value_pos(node: CommentedMap, key: Any) -> bool:
 
 
 def read_document(path: str | Path) -> Document:
-    """Parse one YAML file with positions. Raises DataError (located) for unreadable or malformed files."""
+    """Parse one YAML file. Raises DataError (located) for unreadable or malformed files."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -83,7 +92,13 @@ def read_document(path: str | Path) -> Document:
 
 
 def parse_document(text: str, path: str | Path = "<string>") -> Document:
-    """Parse YAML text with positions (``path`` only names it in errors)."""
+    """Parse YAML text (``path`` only names it in errors). Raises a located DataError for bad YAML."""
+    try:
+        data = _fast_yaml().load(text)
+    except YAMLError:
+        data = None  # re-parse below with the round-trip parser, whose message and position we report
+    else:
+        return Document(Path(path), data, text)
     yaml = YAML(typ="rt")
     try:
         tree = yaml.load(text)
@@ -94,7 +109,14 @@ def parse_document(text: str, path: str | Path = "<string>") -> Document:
         raise DataError.single(path, f"invalid YAML: {msg}", line, col) from None
     except YAMLError as exc:
         raise DataError.single(path, f"invalid YAML: {exc}") from None
-    return Document(Path(path), tree)
+    return Document(Path(path), plain(tree), text, tree)
+
+
+def _fast_yaml() -> YAML:
+    try:
+        return YAML(typ="safe", pure=False)  # libyaml through ruamel.yaml.clib when installed
+    except Exception:  # pragma: no cover
+        return YAML(typ="safe", pure=True)
 
 
 def plain(node: Any) -> Any:
@@ -109,7 +131,7 @@ def plain(node: Any) -> Any:
 def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
     """Validate a document against a model; every pydantic error becomes a located Problem."""
     try:
-        return model.model_validate(plain(doc.tree))
+        return model.model_validate(doc.data)
     except ValidationError as exc:
         raise DataError(
             [doc.problem(e["loc"], _message(e), at_key=e["type"] == "extra_forbidden") for e in exc.errors()]

@@ -150,6 +150,24 @@ class Muscle(Strict):
         return self
 
 
+class SubdivisionStep(Strict):
+    """One local corner-cutting refinement (paper §1.2): a range of columns, of rows, or both
+    (columns first, then rows), ``levels`` times. Ranges are inclusive indices of the design lattice."""
+
+    rows: tuple[Annotated[int, Field(ge=0)], Annotated[int, Field(ge=0)]] | None = None
+    cols: tuple[Annotated[int, Field(ge=0)], Annotated[int, Field(ge=0)]] | None = None
+    levels: int = Field(1, ge=1, le=6)
+
+    @model_validator(mode="after")
+    def _some_range(self) -> "SubdivisionStep":
+        if self.rows is None and self.cols is None:
+            raise ValueError("a subdivision step needs rows: [i1, i2], cols: [j1, j2], or both")
+        for what, r in (("rows", self.rows), ("cols", self.cols)):
+            if r is not None and r[0] >= r[1]:
+                raise ValueError(f"{what} must be [first, last] with first < last, got {list(r)}")
+        return self
+
+
 class FaceRig(Strict):
     """One head: geometry (lattice, components) and anatomy (landmarks, jaw, muscles)."""
 
@@ -163,3 +181,6 @@ class FaceRig(Strict):
     jaw: Jaw | None = None
     neck: Neck | None = None
     muscles: dict[MuscleName, Muscle] = Field(default_factory=dict)
+    subdivision: list[SubdivisionStep] = Field(
+        default_factory=list, description="local refinements applied at load; indices stay in design-lattice terms"
+    )
