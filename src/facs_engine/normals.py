@@ -10,6 +10,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .lattice import SkinTopology
+from .operator import _csr_matvec
 
 
 def face_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -51,13 +52,38 @@ def incidence(n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None 
 
 
 class VertexNormals:
-    """Compiled normal computation for fixed topology: ``normals(vertices) -> (V, 3) float32`` unit vectors."""
+    """Compiled normal computation for fixed topology: ``normals(vertices) -> (V, 3) float32`` unit vectors.
+
+    Per frame: face normals from coordinate planes (``take`` on contiguous arrays is several times faster
+    than gathering (T, 3, 3) rows), then one incidence product per axis.
+    """
 
     def __init__(self, n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=()):
         self.triangles = np.ascontiguousarray(triangles)
         self.matrix = incidence(n_vertices, self.triangles, skin, creases)
+        self._corners = [np.ascontiguousarray(self.triangles[:, k], dtype=np.intp) for k in range(3)]
 
     def __call__(self, vertices: np.ndarray) -> np.ndarray:
-        summed = self.matrix @ face_normals(np.asarray(vertices, dtype=np.float32), self.triangles)
-        length = np.linalg.norm(summed, axis=1, keepdims=True)
-        return np.divide(summed, length, out=np.zeros_like(summed), where=length > 0).astype(np.float32)
+        v = np.asarray(vertices, dtype=np.float32)
+        a, b, c = self._corners
+        x, y, z = (np.ascontiguousarray(v[:, k]) for k in range(3))
+        ax, ay, az = x.take(a), y.take(a), z.take(a)
+        ux, uy, uz = x.take(b) - ax, y.take(b) - ay, z.take(b) - az
+        wx, wy, wz = x.take(c) - ax, y.take(c) - ay, z.take(c) - az
+        n = (uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx)
+        length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+        inv = np.divide(1.0, length, out=np.zeros_like(length), where=length > 0)  # zero-area faces count 0
+        summed = np.empty((3, len(v)), dtype=np.float32)
+        for k in range(3):
+            summed[k] = _matvec(self.matrix, n[k] * inv)
+        norm = np.sqrt((summed * summed).sum(axis=0))
+        np.divide(summed, norm, out=summed, where=norm > 0)
+        return np.ascontiguousarray(summed.T)
+
+
+def _matvec(A: sp.csr_matrix, x: np.ndarray) -> np.ndarray:
+    if _csr_matvec is None:  # pragma: no cover
+        return A @ x
+    y = np.zeros(A.shape[0], dtype=np.float32)
+    _csr_matvec(A.shape[0], A.shape[1], A.indptr, A.indices, A.data, np.ascontiguousarray(x, dtype=np.float32), y)
+    return y
