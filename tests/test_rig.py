@@ -96,10 +96,24 @@ def test_summed_coefficients_clamp(rig):
     assert pose.clamped == ("cheek_puller.L",)
 
 
-def test_midline_muscle_takes_mean_of_sides(rig):
-    k = rig.actuators.index("brow_midline")
+def test_midline_muscle_is_two_halves_sharing_the_midline(rig, tiny_face):
+    k = rig.actuators.index("brow_midline.L")
     assert rig.pose("AU4").coefficients[k] == pytest.approx(-0.8)
-    assert rig.pose("L4").coefficients[k] == pytest.approx(-0.4)
+    assert rig.pose("R4").coefficients[k] == 0.0
+    rest = skin(rig, rig.rest)
+    both = skin(rig, rig.pose("AU4").vertices) - rest
+    left = skin(rig, rig.pose("L4").vertices) - rest
+    side = rig.mesh.skin.side
+    assert np.allclose(left[side == 1], both[side == 1], atol=1e-6)
+    assert np.allclose(left[side == 0], both[side == 0] / 2, atol=1e-6)
+    assert not left[side == -1].any()
+    # The midline muscle alone moves the midline: its full field equals the plain formula there.
+    mu = tiny_face.muscles["brow_midline"]
+    top = rig.mesh.skin.index(1, 0)
+    from facs_engine.actuators.muscle import displacement
+
+    expected = displacement(rest[[top]].astype(float), np.array([mu.fibres[0].bone]), np.array([mu.fibres[0].skin]), mu.radius, -0.8)
+    assert np.allclose(both[top], expected[0], atol=1e-5)
 
 
 def test_jaw_opens_block_and_clamps(rig, tiny_face):
@@ -152,3 +166,10 @@ def test_au_naming_a_missing_muscle(tiny_face):
     rig.pose("AU1")  # the other AUs still work on this face
     with pytest.raises(FacsError, match="nope"):
         rig.pose("AU9")
+
+
+def test_jaw_edge_ramp():
+    from facs_engine.jaw import edge_ramp
+
+    w = edge_ramp(np.arange(0, 12), first=2, last=9, fade_first=1, fade_last=3)
+    assert w.tolist() == [0, 0, 0.5, 1, 1, 1, 1, 0.75, 0.5, 0.25, 0, 0]

@@ -108,6 +108,8 @@ def render(
     if target is not None and target.endswith((".yaml", ".yml")):
         target = _name_in_file(library, Path(target))
     backends = plugins.backends()
+    if backend not in backends and backend in plugins.broken:
+        raise FacsError(f"backend {backend!r} failed to load: {plugins.broken[backend]}")
     if backend not in backends:
         raise FacsError(f"unknown backend {backend!r}" + did_you_mean(backend, backends))
     cls = backends[backend].cls

@@ -151,6 +151,8 @@ def _run(args, plugins) -> int:
         for name, reg in sorted(plugins.backends().items()):
             desc = getattr(reg.cls, "description", "")
             print(f"{name:12s} {desc}\n{'':12s} from {reg.source}")
+        for name, why in sorted(plugins.broken.items()):
+            print(f"{name:12s} (failed to load) {why}")
         return 0
     raise AssertionError(args.command)
 
@@ -174,7 +176,7 @@ def _list(args, plugins) -> int:
     elif args.what == "muscles":
         f = lib.face(face)
         for name, mu in f.muscles.items():
-            sides = "midline" if mu.side == "midline" else ".L .R"
+            sides = "midline .L .R" if mu.side == "midline" else ".L .R"
             print(
                 f"{name:32s} {sides:8s} kind={mu.kind} fibres={len(mu.fibres)} d={mu.max_stretch:g} "
                 f"a={mu.radius:g} rows={list(mu.block.rows)} cols={list(mu.block.cols)}"

@@ -1,4 +1,8 @@
-"""The mandible (paper §2.2): a rotation of the jaw skin block about the jaw axis, faded at the block's edges."""
+"""The mandible (paper §2.2): a rotation of the jaw skin block about the jaw axis, faded at the block's edges.
+
+Each jaw vertex turns by ``w * angle`` about the axis, ``w`` in (0, 1] ramping down toward the block's
+edges, so a faded point moves along an arc and keeps its distance to the axis.
+"""
 
 from __future__ import annotations
 
@@ -10,18 +14,17 @@ from .lattice import LEFT, RIGHT, SkinTopology
 from .models.face import Jaw
 
 
-def smoothstep(t: np.ndarray) -> np.ndarray:
-    """3t^2 - 2t^3 on t clipped to [0, 1]."""
-    t = np.clip(t, 0.0, 1.0)
-    return t * t * (3.0 - 2.0 * t)
-
-
 def edge_ramp(index: np.ndarray, first: int, last: int, fade_first: int, fade_last: int) -> np.ndarray:
-    """Weight along one lattice direction: 0 outside [first, last], rising over ``fade_first`` steps
-    after ``first`` and falling over ``fade_last`` steps before ``last``; 1 in between."""
+    """Weight along one lattice direction: 0 outside [first, last], rising linearly over ``fade_first``
+    steps after ``first`` (``first`` itself gets 1/(fade_first + 1)) and falling likewise before
+    ``last``; 1 in between.
+
+    Linear in the lattice index, not smoothstep: the index already follows the designer's spacing, and
+    a smoothstep's steeper middle folds the throat's wide rows when the jaw opens fully.
+    """
     i = np.asarray(index, dtype=np.float64)
-    up = smoothstep((i - first + 1) / (fade_first + 1)) if fade_first else np.ones_like(i)
-    down = smoothstep((last - i + 1) / (fade_last + 1)) if fade_last else np.ones_like(i)
+    up = np.clip((i - first + 1) / (fade_first + 1), 0.0, 1.0) if fade_first else np.ones_like(i)
+    down = np.clip((last - i + 1) / (fade_last + 1), 0.0, 1.0) if fade_last else np.ones_like(i)
     inside = (i >= first) & (i <= last)
     return np.where(inside, up * down, 0.0)
 

@@ -35,6 +35,8 @@ class Plugins:
 
         self.pm.register(actuators, name="facs_engine.actuators")
         self._sources: dict[str, str] = {"facs_engine.actuators": "built-in (facs_engine.actuators)"}
+        #: Entry points that failed to import: name -> why. Reported by ``facs-engine backends``.
+        self.broken: dict[str, str] = {}
         if entry_points:
             self._load_entry_points()
 
@@ -45,8 +47,9 @@ class Plugins:
                     continue
                 try:
                     plugin = ep.load()
-                except Exception as exc:  # a broken third-party plugin must not hide the others
-                    raise FacsError(f"plugin {ep.name!r} ({ep.value}) from {dist.metadata['Name']} failed to load: {exc}")
+                except Exception as exc:  # a broken plugin must not take the others down with it
+                    self.broken[ep.name] = f"{ep.value} ({dist.metadata['Name']} {dist.version}): {type(exc).__name__}: {exc}"
+                    continue
                 self.pm.register(plugin, name=ep.name)
                 self._sources[ep.name] = f"entry point {ep.name} = {ep.value} ({dist.metadata['Name']} {dist.version})"
 

@@ -47,7 +47,7 @@ class Rig:
     ----------
     mesh : FaceMesh
     actuators : tuple[str, ...]
-        "zygomaticus_major.L", "zygomaticus_major.R", "procerus", ...; the order of coefficient vectors.
+        "zygomaticus_major.L", "zygomaticus_major.R", "procerus.L", ...; the order of coefficient vectors.
     lower, upper : (K,) float32
         Clamp bounds of each actuator's c: -1 and d.
     au_numbers : tuple[int, ...]
@@ -78,19 +78,11 @@ class Rig:
             params = kind.parse_params(mu.params)
             bone = np.array([f.bone for f in mu.fibres], dtype=np.float64)
             skin = np.array([f.skin for f in mu.fibres], dtype=np.float64)
-            if mu.side == "midline":
-                sides = [("M", mname, bone, skin)]
-            else:
-                sides = [("L", f"{mname}.L", bone, skin), ("R", f"{mname}.R", bone * _MIRROR, skin * _MIRROR)]
+            # A midline muscle is split at x = 0 into two halves that share the midline points at half
+            # strength each: AU4 moves all of it, L4 only its left half (and the midline at half).
+            sides = [("L", f"{mname}.L", bone, skin), ("R", f"{mname}.R", bone * _MIRROR, skin * _MIRROR)]
             for side, aname, b, s in sides:
-                if side == "M":
-                    verts = np.unique(
-                        np.concatenate(
-                            [topo.block_vertices(mu.block.rows, mu.block.cols, LEFT), topo.block_vertices(mu.block.rows, mu.block.cols, RIGHT)]
-                        )
-                    )
-                else:
-                    verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
+                verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
                 k = len(names)
                 names.append(aname)
                 lower.append(-1.0)
@@ -104,6 +96,8 @@ class Rig:
                 elif isinstance(form, FieldForm):
                     fld = np.asarray(form.field, dtype=np.float64)
                 if isinstance(form, (FibreForm, FieldForm)):
+                    if mu.side == "midline":
+                        fld = fld * np.where(topo.side[verts] == 0, 0.5, 1.0)[:, None]
                     nz = np.flatnonzero(np.any(fld != 0.0, axis=1))
                     r3 = (verts[nz, None].astype(np.int64) * 3 + np.arange(3)[None, :]).ravel()
                     f_rows.append(r3)
@@ -135,7 +129,7 @@ class Rig:
         self.au_numbers = tuple(sorted(aus))
         self.action_units = {n: aus[n] for n in self.au_numbers}
         K, A = len(self.actuators), len(self.au_numbers)
-        # c = left_table @ u_left + right_table @ u_right; midline muscles take the mean of both sides.
+        # c = left_table @ u_left + right_table @ u_right: .L actuators follow the left side, .R the right.
         self._left = np.zeros((K, A), dtype=np.float64)
         self._right = np.zeros((K, A), dtype=np.float64)
         self._rot = np.zeros((A, len(ROTATION_CHANNELS)), dtype=np.float64)
@@ -148,13 +142,7 @@ class Rig:
                     self.unavailable.setdefault(n, []).append(mname)
                     continue
                 for k, side in self._base_index[mname]:
-                    if side == "L":
-                        self._left[k, a] += w
-                    elif side == "R":
-                        self._right[k, a] += w
-                    else:
-                        self._left[k, a] += w / 2
-                        self._right[k, a] += w / 2
+                    (self._left if side == "L" else self._right)[k, a] += w
             self._rot[a] = [getattr(au.rotations, ch) for ch in ROTATION_CHANNELS]
 
     def intensity_vectors(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray]:

@@ -24,8 +24,8 @@ from ..models.face import Muscle
 class ActuatorContext:
     """Everything a kind needs to compile one muscle on one side.
 
-    name : "zygomaticus_major.L", or the bare name for a midline muscle
-    side : "L", "R" or "M" (midline)
+    name : "zygomaticus_major.L" or ".R" (a midline muscle also compiles as two halves)
+    side : "L" or "R"
     bone, skin : (F, 3) float64 fibre end points, already mirrored for side "R"
     vertices : (K,) int32 skin vertex indices inside the muscle's block on this side
     rest : (V_skin, 3) float64 rest positions of the skin

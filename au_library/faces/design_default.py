@@ -1,0 +1,590 @@
+#!/usr/bin/env python
+"""Design script of the shipped default face: writes ``default.yaml`` next to itself.
+
+The head is built the way the paper's designer works (Zhan et al. 1998, §1.1): layer by layer from
+the crown down, the same number m of points in every layer, on the designed half x >= 0 only (the
+engine mirrors it). Each layer is first laid on a smooth "base" head (horizontal super-ellipse
+sections through an axis at x = 0, z = ZC), then the face relief is added (brow ridge, orbit,
+nose, cheekbones, lips, chin), and finally the cavities are placed as folds of the same sheet:
+
+* eyes: the upper-lid rows run over the lid, round the lid margin (a crease row) and wrap the
+  eyeball sphere from behind (the conjunctival sac), meeting the lower-lid rows at the back;
+* nostrils: a shallow upward pocket under the nose tip in the columns beside the columella;
+* mouth: the upper-lip rows curl in front of and over the upper teeth, the lower-lip rows under
+  the lower teeth, both meeting at the back of the oral cavity.
+
+Outside a cavity's columns its rows are ordinary skin rows, spread out so no quad collapses.
+
+Units are centimetres; y up, z forward, x toward the face's left. Proportions follow common adult
+anthropometric norms (Farkas): see README.md in this folder.
+
+Run:  python au_library/faces/design_default.py      (numpy only; deterministic output)
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+# --------------------------------------------------------------------------------------------
+# Key proportions (cm)
+# --------------------------------------------------------------------------------------------
+ZC = -0.5                     # vertical axis of the head's meridians (about the ear's fore-aft position)
+Y0, H_CRAN = 2.0, 10.0        # cranium super-ellipsoid: centre height, vertical half-axis -> crown y = 12
+CROWN = (0.0, Y0 + H_CRAN, ZC)
+EYE_C = np.array([3.15, 0.6, 7.1])   # eyeball centre: inter-pupil 6.3, eye line ~ half the head height
+R_EYE = 1.2                   # eyeball radius (adult globe ~2.4 cm across)
+Y_STOMION = -7.1              # lip line: ~1/3 of the way from subnasale (-4.8) to menton (-11)
+MOUTH_CORNER_X = 2.5          # mouth width ~5 cm
+
+# --------------------------------------------------------------------------------------------
+# Layers (rows) from the crown down: (name, y at the face front)
+# Close rows at brows, lids, nose and lips; wide ones over the cranium and neck.
+# --------------------------------------------------------------------------------------------
+ROWS = [
+    ("cranium_0", 11.55), ("cranium_1", 10.85), ("cranium_2", 9.9), ("cranium_3", 8.75),
+    ("hairline", 7.55), ("forehead_0", 6.35), ("forehead_1", 5.25), ("forehead_2", 4.3),
+    ("forehead_3", 3.5),
+    ("brow_top", 3.0), ("brow", 2.55), ("brow_low", 2.1),
+    # upper lid (outer skin), its margin (crease), the socket fold, the lower lid margin and lid
+    ("lid_sulcus", 1.75), ("lid_upper", 1.45), ("lid_pretarsal", 1.2), ("lid_margin_upper", 1.0),
+    ("socket_u1", 0.9), ("socket_u2", 0.8), ("socket_back", 0.65), ("socket_l2", 0.5), ("socket_l1", 0.38),
+    ("lid_margin_lower", 0.22), ("lid_lower", -0.15), ("lid_cheek", -0.65),
+    ("malar", -1.3), ("cheek", -2.1),
+    # nose: lower dorsum, tip, lobule underside, the nostril fold, subnasale
+    ("nose_low", -2.85), ("nose_tip", -3.4), ("infratip", -3.9), ("nostril_in", -4.15),
+    ("nostril_out", -4.45), ("subnasale", -4.8),
+    # mouth: upper lip, its margin, the mouth fold (5 rows), lower lip margin, lower lip
+    ("upper_lip", -5.55), ("upper_lip_border", -6.25), ("upper_vermilion", -6.7),
+    ("lip_margin_upper", -6.95), ("mouth_u1", -7.0), ("mouth_u2", -7.05), ("mouth_back", -7.1),
+    ("mouth_l2", -7.15), ("mouth_l1", -7.2), ("lip_margin_lower", -7.25),
+    ("lower_vermilion", -7.65), ("lower_lip_border", -8.15),
+    ("mentolabial", -8.85), ("chin", -9.7), ("chin_low", -10.5), ("menton", -11.0),
+    ("submental_0", -11.3), ("submental_1", -11.6), ("submental_2", -11.95), ("throat", -12.5),
+    ("neck_0", -14.0), ("neck_1", -15.5), ("neck_2", -17.0),
+]
+ROW = {name: i for i, (name, _) in enumerate(ROWS)}
+Y_FRONT = np.array([y for _, y in ROWS])
+N_ROWS = len(ROWS)
+
+# Face columns: x at the eye line (the rest sweep round the side and back at even angles).
+FACE_COL_X = [0.0, 0.35, 0.7, 1.05, 1.4, 1.75, 2.05, 2.5, 2.85, 3.15, 3.5, 3.85, 4.25, 4.6,
+              5.1, 5.7, 6.3, 6.85]
+M_COLS = 34
+COL = {
+    "midline": 0, "nostril_first": 1, "nostril_last": 3, "nose_wing": 4, "inner_canthus": 5,
+    "eye_first": 6, "mouth_corner": 7, "pupil": 9, "eye_last": 12, "outer_canthus": 13,
+    "last_face": 17, "back_midline": M_COLS - 1,
+}
+EYE_COLS = range(COL["inner_canthus"], COL["outer_canthus"] + 1)      # 5..13 (corners are pockets)
+MOUTH_COLS = range(0, COL["mouth_corner"] + 1)                          # 0..7 (7 = the corner)
+NOSE_COLS = range(0, COL["inner_canthus"] + 1)                          # 0..5
+
+# --------------------------------------------------------------------------------------------
+# Base head: horizontal super-ellipse sections (half-width W, front F, back B from the axis)
+# --------------------------------------------------------------------------------------------
+P_FRONT, P_BACK = 2.5, 2.2     # the face is flatter than the back of the head
+
+# Below the brow: tabulated section sizes (bizygomatic ~13.5, bigonial ~10.5, neck ~11 wide).
+_TAB_Y = [-17.0, -14.0, -12.5, -11.95, -11.6, -11.3, -11.0, -10.0, -8.5, -7.0, -5.0, -3.0, -1.0, 1.0, 3.0]
+_TAB_W = [5.4, 4.85, 4.65, 4.7, 4.75, 4.85, 5.0, 5.2, 5.45, 5.85, 6.35, 6.85, 7.2, 7.45, None]
+_TAB_F = [4.3, 4.1, 4.2, 4.9, 5.9, 7.2, 8.4, 9.5, 9.9, 10.15, 9.85, 9.5, 9.4, 9.6, None]
+_TAB_B = [5.4, 5.3, 5.2, 5.2, 5.2, 5.22, 5.25, 5.4, 5.8, 6.4, 7.5, 8.6, 9.2, 9.5, None]
+
+
+def _cranium(y: float) -> tuple[float, float, float]:
+    """Section of the cranium super-ellipsoid (boxier than an ellipsoid: a vertical forehead)."""
+    t = min(abs((y - Y0) / H_CRAN), 1.0)
+    s = (1.0 - t ** 2.4) ** (1 / 2.4)
+    return 7.6 * s, 9.9 * s, 9.6 * s
+
+
+def section(y: float) -> tuple[float, float, float]:
+    if y >= 3.0:
+        return _cranium(y)
+    w3, f3, b3 = _cranium(3.0)
+    W = np.interp(y, _TAB_Y, _TAB_W[:-1] + [w3])
+    F = np.interp(y, _TAB_Y, _TAB_F[:-1] + [f3])
+    B = np.interp(y, _TAB_Y, _TAB_B[:-1] + [b3])
+    return float(W), float(F), float(B)
+
+
+# The face's sections: broad and flat at the brow, a rounder muzzle at the mouth, a narrow chin.
+_P_Y = [-17.0, -12.0, -11.0, -9.5, -7.0, -4.0, -1.0, 1.0, 3.0]
+_P_F = [2.1, 2.0, 1.8, 1.95, 2.05, 2.2, 2.35, 2.45, 2.5]
+
+
+def base_radius(theta: float, y: float) -> float:
+    W, F, B = section(y)
+    s, c = math.sin(theta), math.cos(theta)
+    if c >= 0:
+        p = float(np.interp(y, _P_Y, _P_F))
+        return (abs(s / W) ** p + abs(c / F) ** p) ** (-1 / p)
+    return (abs(s / W) ** P_BACK + abs(c / B) ** P_BACK) ** (-1 / P_BACK)
+
+
+def _g(x, y, cx, cy, sx, sy):
+    return math.exp(-(((x - cx) / sx) ** 2) - ((y - cy) / sy) ** 2)
+
+
+def _smooth(e0, e1, v):
+    t = min(max((v - e0) / (e1 - e0), 0.0), 1.0)
+    return t * t * (3 - 2 * t)
+
+
+NOSE_Y = [-4.8, -3.9, -3.4, -2.85, -2.0, -1.0, 0.0, 1.0, 1.6]
+NOSE_H = [0.0, 1.75, 2.45, 2.25, 1.8, 1.3, 0.8, 0.3, 0.0]        # nose projection above the face
+NOSE_W = [1.9, 1.85, 1.75, 1.5, 1.25, 1.1, 1.0, 0.95, 0.9]        # half-width of the nose ridge
+
+
+def relief(x: float, y: float) -> float:
+    """Face relief (cm, outward) added to the base head on the front."""
+    r = 0.0
+    # brow ridge (supraorbital torus) and glabella
+    r += 0.32 * _g(x, y, 2.4, 2.55, 3.0, 0.7)
+    # orbit: the eye region sits back under the brow, above the cheekbone
+    r -= 0.55 * _g(x, y, 3.2, 0.55, 1.9, 1.25)
+    # temple hollow
+    r -= 0.35 * _g(x, y, 6.3, 2.2, 1.0, 1.8)
+    # cheekbone (malar eminence) and the soft cheek over it
+    r += 0.5 * _g(x, y, 4.6, -1.7, 1.4, 1.1)
+    # the cheek fullness lateral of the nasolabial fold; hollow under the cheekbone
+    r += 0.28 * _g(x, y, 3.1, -4.2, 0.9, 1.1)
+    r -= 0.3 * _g(x, y, 5.2, -5.6, 1.0, 1.4)
+    # nose: a rounded ridge along the midline, with the alar wings at the base
+    h = float(np.interp(y, NOSE_Y, NOSE_H))
+    w = float(np.interp(y, NOSE_Y, NOSE_W))
+    u = x / w
+    if u < 1:
+        r += h * (1 - u * u) ** 2
+    r += 0.6 * _g(x, y, 1.35, -3.85, 0.45, 0.4)
+    # lips (only within the mouth's width) and the recessed mouth corner
+    lipw = _smooth(MOUTH_CORNER_X + 0.35, MOUTH_CORNER_X - 0.6, x)
+    r += lipw * (0.42 * _g(0, y, 0, -6.65, 1, 0.45) + 0.32 * _g(0, y, 0, -7.7, 1, 0.42))
+    r -= 0.25 * _g(x, y, MOUTH_CORNER_X, Y_STOMION, 0.55, 0.55)
+    # philtrum groove
+    r -= 0.08 * _g(x, y, 0, -5.7, 0.35, 0.6)
+    # mentolabial sulcus and chin (pogonion)
+    r -= 0.28 * _g(x, y, 0, -8.85, 1.7, 0.38)
+    r += 0.75 * _g(x, y, 0, -9.9, 2.0, 0.9)
+    # the lower border of the mandible: below it the skin falls back to the neck
+    yb = -10.9 + 2.1 * min(x / 5.2, 1.1) ** 2
+    r -= 0.9 * _smooth(yb + 0.1, yb - 1.0, y) * _smooth(0.6, 2.2, x) * _smooth(-12.4, -11.2, y)
+    return r
+
+
+def skin_point(theta: float, y: float) -> np.ndarray:
+    """A point on the (fold-free) skin: base head plus relief, along the meridian theta."""
+    rb = base_radius(theta, y)
+    s, c = math.sin(theta), math.cos(theta)
+    front = _smooth(0.05, 0.45, c)          # relief only on the face side of the head
+    r = rb + front * relief(rb * s, y)
+    return np.array([r * s, y, ZC + r * c])
+
+
+def _theta_for_x(x: float, y: float) -> float:
+    lo, hi = 0.0, math.pi / 2
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if base_radius(mid, y) * math.sin(mid) < x:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def column_angles() -> np.ndarray:
+    """Meridian angles: face columns at the given x on the eye line; the rest evenly to the back."""
+    th = [_theta_for_x(x, EYE_C[1]) if x > 0 else 0.0 for x in FACE_COL_X]
+    n_back = M_COLS - len(th)
+    t_last = th[-1]
+    # grow the spacing gently from the face's to the back's
+    steps = np.linspace(1.0, 1.6, n_back)
+    steps = steps / steps.sum() * (math.pi - t_last)
+    th += list(t_last + np.cumsum(steps))
+    th[-1] = math.pi
+    return np.array(th)
+
+
+# --------------------------------------------------------------------------------------------
+# Row heights per column: feature layout on the face, evenly spread away from a feature
+# --------------------------------------------------------------------------------------------
+def _band(first: str, last: str) -> tuple[int, int]:
+    return ROW[first], ROW[last]
+
+
+BANDS = {
+    # band rows (inclusive), weights per column of the feature's own layout
+    "eye": (_band("lid_sulcus", "lid_cheek"),
+            {4: 0.75, 3: 0.4, 2: 0.15, 14: 0.75, 15: 0.45, 16: 0.2, **{j: 1.0 for j in EYE_COLS}}),
+    "nose": (_band("nose_low", "subnasale"),
+             {6: 0.6, 7: 0.35, 8: 0.15, **{j: 1.0 for j in NOSE_COLS}}),
+    "mouth": (_band("upper_vermilion", "lower_vermilion"),
+              {8: 0.7, 9: 0.45, 10: 0.25, 11: 0.1, **{j: 1.0 for j in MOUTH_COLS}}),
+}
+
+
+def row_heights(thetas: np.ndarray) -> np.ndarray:
+    y = np.repeat(Y_FRONT[:, None], M_COLS, axis=1)
+    for (i0, i1), wcol in BANDS.values():
+        ya, yb = Y_FRONT[i0 - 1], Y_FRONT[i1 + 1]
+        k = np.arange(i0, i1 + 1)
+        uniform = ya + (yb - ya) * (k - (i0 - 1)) / (i1 + 1 - (i0 - 1))
+        for j in range(M_COLS):
+            w = wcol.get(j, 0.0)
+            y[i0:i1 + 1, j] = w * Y_FRONT[i0:i1 + 1] + (1 - w) * uniform
+    # Round the side and back of the head the face's detail rows are spread evenly between the
+    # brow and the throat (no reason for close rows on the occiput).
+    i0, i1 = ROW["brow"], ROW["throat"]
+    even = np.linspace(Y_FRONT[i0], Y_FRONT[i1], i1 - i0 + 1)
+    for j in range(M_COLS):
+        w = _smooth(math.radians(55), math.radians(100), thetas[j])
+        y[i0:i1 + 1, j] = (1 - w) * y[i0:i1 + 1, j] + w * even
+    return y
+
+
+# --------------------------------------------------------------------------------------------
+# The cavities
+# --------------------------------------------------------------------------------------------
+# Eye rows: (row, angle from +z toward +y about the eye centre in the column's plane, deg;
+#            thickness of the shell outside the eyeball, cm). None = the margin's angle.
+EYE_SHELL = [
+    ("lid_sulcus", 70.0, 0.62), ("lid_upper", 52.0, 0.36), ("lid_pretarsal", "mu+13", 0.17),
+    ("lid_margin_upper", "mu", 0.07),
+    ("socket_u1", 56.0, 0.16), ("socket_u2", 112.0, 0.34), ("socket_back", 180.0, 0.47),
+    ("socket_l2", -115.0, 0.34), ("socket_l1", -58.0, 0.16),
+    ("lid_margin_lower", "ml", 0.07), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
+]
+
+
+def margin_heights(x: float) -> tuple[float, float]:
+    """Upper and lower lid margin heights above the eye centre (palpebral fissure ~1 cm high,
+    upper lid over the iris top, a slight upward canthal tilt laterally)."""
+    tilt = 0.07 * (x - EYE_C[0])
+    hu = 0.5 * max(0.0, 1 - ((x - 3.05) / 1.5) ** 2) ** 0.6
+    hl = -0.46 * max(0.0, 1 - ((x - 3.25) / 1.5) ** 2) ** 0.6
+    return hu + tilt, hl + tilt
+
+
+def _shell_point(x: float, phi_deg: float, t: float) -> np.ndarray:
+    dx = x - EYE_C[0]
+    rho = math.sqrt(max((R_EYE + t) ** 2 - dx * dx, 1e-6))
+    p = math.radians(phi_deg)
+    return np.array([x, EYE_C[1] + rho * math.sin(p), EYE_C[2] + rho * math.cos(p)])
+
+
+def build_eye(P: np.ndarray) -> None:
+    """Lids and socket in the eye's columns (5..13). Columns 5 and 13 are the canthi: small pockets."""
+    j_in, j_out = COL["inner_canthus"], COL["outer_canthus"]
+    for j in range(COL["eye_first"], COL["eye_last"] + 1):
+        x = FACE_COL_X[j]
+        dx = x - EYE_C[0]
+        hu, hl = margin_heights(x)
+        rho_m = math.sqrt((R_EYE + 0.07) ** 2 - dx * dx)
+        mu = math.degrees(math.asin(hu / rho_m))
+        ml = math.degrees(math.asin(hl / rho_m))
+        for name, phi, t in EYE_SHELL:
+            if isinstance(phi, str):
+                base = mu if phi.startswith("mu") else ml
+                phi = base + (float(phi[2:]) if len(phi) > 2 else 0.0)
+            P[ROW[name], j] = _shell_point(x, phi, t)
+    # canthi: the fold closes to a small pocket, the lids run straight to the brow / cheek skin
+    for j, centre, r_p in ((j_in, (0.0, 0.6), 0.22), (j_out, (0.12, 0.2), 0.2)):
+        x = FACE_COL_X[j]
+        cy, cz = EYE_C[1] + centre[0], EYE_C[2] + centre[1]
+        ring = {"lid_margin_upper": 14, "socket_u1": 62, "socket_u2": 115, "socket_back": 180,
+                "socket_l2": -115, "socket_l1": -62, "lid_margin_lower": -14}
+        for name, phi in ring.items():
+            p = math.radians(phi)
+            P[ROW[name], j] = (x, cy + r_p * math.sin(p), cz + r_p * math.cos(p))
+        top, mu = P[ROW["brow_low"], j], P[ROW["lid_margin_upper"], j]
+        for name, s in (("lid_pretarsal", 0.25), ("lid_upper", 0.5), ("lid_sulcus", 0.75)):
+            P[ROW[name], j] = mu + s * (top - mu) + (0, 0, 0.12 * math.sin(math.pi * s))
+        bot, ml = P[ROW["malar"], j], P[ROW["lid_margin_lower"], j]
+        for name, s in (("lid_lower", 0.33), ("lid_cheek", 0.66)):
+            P[ROW[name], j] = ml + s * (bot - ml) + (0, 0, 0.1 * math.sin(math.pi * s))
+
+
+# Mouth fold: (dy, dz) from the lip contact point at the midline, and at the corner (a small ring)
+MOUTH_FOLD = ["lip_margin_upper", "mouth_u1", "mouth_u2", "mouth_back", "mouth_l2", "mouth_l1",
+              "lip_margin_lower"]
+MOUTH_MID = [(0.04, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
+             (-0.04, -0.1)]
+_RING = [20, 65, 115, 180, -115, -65, -20]
+MOUTH_CORNER = [(0.15 * math.sin(math.radians(a)), -0.22 + 0.15 * math.cos(math.radians(a))) for a in _RING]
+
+
+def stomion_y(x: float) -> float:
+    return Y_STOMION + 0.12 * (x / MOUTH_CORNER_X) ** 2
+
+
+def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
+    xc = skin_point(thetas[COL["mouth_corner"]], stomion_y(MOUTH_CORNER_X))[0]
+    for j in MOUTH_COLS:
+        ys = stomion_y(FACE_COL_X[j])
+        S = skin_point(thetas[j], ys)
+        f = max(0.0, 1 - (S[0] / xc) ** 2) ** 0.4 if j < COL["mouth_corner"] else 0.0   # full depth well out to the sides
+        for name, mid, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_CORNER):
+            dy = cor[0] + f * (mid[0] - cor[0])
+            dz = cor[1] + f * (mid[1] - cor[1])
+            P[ROW[name], j] = S + (0.0, dy, dz)
+
+
+def build_nose(P: np.ndarray, thetas: np.ndarray) -> None:
+    """Underside of the nose in columns 0..4: lobule, nostril fold (cols 1..3), subnasale."""
+    for j in range(0, COL["nose_wing"] + 1):
+        T = P[ROW["nose_tip"], j]
+        S = P[ROW["subnasale"], j]
+        # the underside runs from the tip back to the lip, bowing downward
+        def curve(s):
+            q = T + s * (S - T)
+            return q + np.array([0.0, -0.38 * math.sin(math.pi * s) * (1 - 0.3 * s), 0.0])
+        depth = {1: 0.32, 2: 0.45, 3: 0.36}.get(j, 0.0)     # nostril pocket height
+        P[ROW["infratip"], j] = curve(0.25)
+        P[ROW["nostril_in"], j] = curve(0.5) + (0.0, depth, 0.0)
+        P[ROW["nostril_out"], j] = curve(0.75) + (0.0, 0.55 * depth, 0.0)
+
+
+def build_lattice() -> tuple[np.ndarray, np.ndarray]:
+    thetas = column_angles()
+    Y = row_heights(thetas)
+    P = np.zeros((N_ROWS, M_COLS, 3))
+    for i in range(N_ROWS):
+        for j in range(M_COLS):
+            P[i, j] = skin_point(thetas[j], Y[i, j])
+    build_eye(P)
+    build_nose(P, thetas)
+    build_mouth(P, thetas)
+    P[:, 0, 0] = 0.0
+    P[:, -1, 0] = 0.0
+    return P, thetas
+
+
+# --------------------------------------------------------------------------------------------
+# Anatomy: landmarks, components, jaw, neck, muscles (all on the designed half)
+# --------------------------------------------------------------------------------------------
+def _nearest_row(P: np.ndarray, j: int, y: float) -> int:
+    return int(np.argmin(np.abs(P[:, j, 1] - y)))
+
+
+def landmarks(P: np.ndarray, thetas: np.ndarray) -> dict[str, tuple[int, int]]:
+    j_gonion = int(np.argmin(np.abs(np.degrees(thetas) - 74.0)))   # the mandible's angle, in front of the ear
+    return {
+        "inner_brow": (ROW["brow"], 5),
+        "mid_brow": (ROW["brow"], 9),
+        "outer_brow": (ROW["brow"], 13),
+        "glabella": (ROW["brow_low"], 0),
+        "upper_lid_centre": (ROW["lid_margin_upper"], COL["pupil"]),
+        "lower_lid_centre": (ROW["lid_margin_lower"], COL["pupil"]),
+        "inner_eye_corner": (ROW["lid_margin_upper"], COL["inner_canthus"]),
+        "outer_eye_corner": (ROW["lid_margin_upper"], COL["outer_canthus"]),
+        "nasion": (ROW["lid_upper"], 0),
+        "nose_tip": (ROW["nose_tip"], 0),
+        "nostril_wing": (ROW["infratip"], COL["nose_wing"]),
+        "subnasale": (ROW["subnasale"], 0),
+        "upper_lip_centre": (ROW["upper_vermilion"], 0),
+        "lower_lip_centre": (ROW["lower_vermilion"], 0),
+        "mouth_corner": (ROW["lip_margin_upper"], COL["mouth_corner"]),
+        "cheek": (ROW["malar"], 12),
+        "nasolabial": (ROW["subnasale"], 8),
+        "chin": (ROW["chin"], 0),
+        "menton": (ROW["menton"], 0),
+        "jaw_angle": (_nearest_row(P, j_gonion, -8.8), j_gonion),
+    }
+
+
+def _r(v) -> list[float]:
+    return [round(float(a), 3) for a in v]
+
+
+def components(P: np.ndarray) -> dict:
+    lip = P[ROW["lip_margin_upper"], 0]
+    return {
+        "eye": {"kind": "eye", "radius": R_EYE, "iris_radius": 0.6, "pupil_radius": 0.25,
+                "iris_color": [0.32, 0.42, 0.26], "place": {"translate": _r(EYE_C)}, "mirror": True},
+        # incisors 1.5 cm behind the lip contact, edges 1 mm below the lip line; lower ones edge to edge
+        "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
+                        "arch_depth": 1.3, "height": 1.0,
+                        "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
+        "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": 2.7,
+                        "arch_depth": 1.0, "height": 0.9,
+                        "place": {"translate": _r(lip + (0.0, -1.12, -1.75))}},
+    }
+
+
+# A fixed hinge standing in for the condyles' rotation plus forward glide: just in front of the ear,
+# a little below the joints themselves (about the instantaneous centre of an opening jaw).
+JAW_PIVOT = (0.0, -3.2, 1.0)
+NECK_PIVOT = (0.0, -9.5, -2.0)   # lower cervical spine, behind the throat
+
+
+def jaw(P: np.ndarray, thetas: np.ndarray, lm: dict) -> dict:
+    return {
+        "pivot": list(JAW_PIVOT), "axis": [1.0, 0.0, 0.0],
+        # lower lip from the lower half of the mouth fold, chin, under the chin; to the jaw angle
+        # The block runs past the jaw angle and into the throat with long falloffs, so a wide-open
+        # jaw (AU27) shears the cheek and compresses the skin under the chin instead of folding it.
+        "block": {"rows": [ROW["mouth_back"], ROW["neck_0"]], "cols": [0, lm["jaw_angle"][1] + 5]},
+        "falloff_rows": 1, "falloff_bottom_rows": 6, "falloff_cols": 9, "max_open_deg": 30.0,
+    }
+
+
+def _inward(p, depth: float) -> list[float]:
+    """A point ``depth`` under the skin point p (toward the head's axis)."""
+    p = np.asarray(p, float)
+    d = np.array([p[0], 0.0, p[2] - ZC])
+    return _r(p - depth * d / np.linalg.norm(d))
+
+
+def muscles(P: np.ndarray) -> dict:
+    def at(row: str, col: int) -> np.ndarray:
+        return P[ROW[row], col]
+
+    def block(r0: str, r1: str, c0: int, c1: int) -> dict:
+        return {"rows": [ROW[r0], ROW[r1]], "cols": [c0, c1]}
+
+    def fib(bone, skin) -> dict:
+        return {"bone": _r(bone), "skin": _r(skin)}
+
+    corner = at("lip_margin_upper", COL["mouth_corner"])
+    mus = {}
+    # AU1: the medial fibres of frontalis rise from the galea over the forehead to the inner brow.
+    mus["frontalis_medial"] = {
+        "fibres": [fib(_inward(at("hairline", k), 0.4), at("brow", k)) for k in (4, 7)],
+        "max_stretch": 0.3, "radius": 2.2, "block": block("forehead_0", "lid_upper", 0, 10)}
+    # AU2: the lateral fibres, over the outer third of the brow.
+    mus["frontalis_lateral"] = {
+        "fibres": [fib(_inward(at("hairline", k), 0.4), at("brow", k)) for k in (11, 14)],
+        "max_stretch": 0.3, "radius": 2.2, "block": block("forehead_0", "lid_upper", 6, 17)}
+    # AU4: corrugator from the medial superciliary arch pulls the brow in (and a little down);
+    # depressor supercilii from the medial orbital rim pulls the inner brow down;
+    # procerus from the nasal bones pulls the glabella down (midline, one muscle for both sides).
+    mus["corrugator_supercilii"] = {
+        "fibres": [fib(_inward(at("lid_sulcus", 3), 0.8), at("brow", 9))],
+        "max_stretch": 0.2, "radius": 2.0, "block": block("forehead_2", "lid_sulcus", 0, 13)}
+    mus["depressor_supercilii"] = {
+        "fibres": [fib(_inward(at("lid_margin_upper", 4), 0.6), at("brow", 5))],
+        "max_stretch": 0.2, "radius": 1.3, "block": block("forehead_2", "lid_sulcus", 0, 9)}
+    mus["procerus"] = {
+        "side": "midline",
+        "fibres": [fib(_inward(at("socket_back", 0), 0.4), at("brow", 0))],
+        "max_stretch": 0.2, "radius": 1.2, "block": block("forehead_3", "lid_upper", 0, 5)}
+    # AU6: the orbital part of orbicularis oculi lifts the cheek and lower-lid skin toward the eye
+    # (modelled as linear fibres whose bone end lies above and medial of the cheek skin).
+    cheek = at("malar", 11)
+    crow = at("lid_cheek", 15)
+    mus["orbicularis_oculi_orbital"] = {
+        "fibres": [fib(cheek + (-0.6, 2.3, 0.35), cheek), fib(crow + (-0.8, 1.4, 0.4), crow)],
+        "max_stretch": 0.2, "radius": 1.9, "block": block("lid_cheek", "nose_tip", 6, 17)}
+    # AU10: levator labii superioris from the infraorbital margin down to the upper lip; its
+    # alaeque nasi slip from the frontal process of the maxilla to the nose wing.
+    mus["levator_labii_superioris"] = {
+        "fibres": [fib(_inward(at("malar", 6), 0.5), at("upper_lip_border", 3)),
+                   fib(_inward(at("lid_cheek", 3), 0.5), at("subnasale", 4))],
+        "max_stretch": 0.2, "radius": 1.9, "block": block("nose_low", "mouth_u2", 0, 10)}
+    # AU12: zygomaticus major from the zygomatic bone (toward the ear) to the mouth corner.
+    zyg = _inward(at("cheek", 15), 0.5)
+    mus["zygomaticus_major"] = {
+        "fibres": [fib(zyg, corner)],
+        "max_stretch": 0.2, "radius": 2.1, "block": block("cheek", "mentolabial", 1, 16)}
+    # AU15: depressor anguli oris from the mandible's lower border to the mouth corner.
+    dao = _inward(at("chin", 10), 0.4)
+    mus["depressor_anguli_oris"] = {
+        "fibres": [fib(dao, corner)],
+        "max_stretch": 0.2, "radius": 2.0, "block": block("upper_lip_border", "chin", 2, 14)}
+    for v in mus.values():
+        v.setdefault("side", "bilateral")
+    return mus
+
+
+# --------------------------------------------------------------------------------------------
+# Output
+# --------------------------------------------------------------------------------------------
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(round(v, 3))
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_fmt(a) for a in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_fmt(a)}" for k, a in v.items()) + "}"
+    return str(v)
+
+
+def _emit(d: dict, indent: int = 0) -> list[str]:
+    out = []
+    pad = "  " * indent
+    for k, v in d.items():
+        if isinstance(v, dict) and v and any(isinstance(a, (dict, list)) for a in v.values()) and k not in ("block", "place"):
+            out.append(f"{pad}{k}:")
+            out += _emit(v, indent + 1)
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            out.append(f"{pad}{k}:")
+            out += [f"{pad}  - {_fmt(a)}" for a in v]
+        else:
+            out.append(f"{pad}{k}: {_fmt(v)}")
+    return out
+
+
+def face_yaml() -> str:
+    P, thetas = build_lattice()
+    lm = landmarks(P, thetas)
+    n, m, _ = P.shape
+    lines = [
+        "# GENERATED by au_library/faces/design_default.py -- do not edit by hand:",
+        "# change the design script and rerun `python au_library/faces/design_default.py`.",
+        "# The default head: a layered regular lattice (Zhan et al. 1998, s1.1), designed half x >= 0,",
+        f"# {n} layers (rows) from the crown down x {m} points (cols), front midline col 0, back midline col {m - 1}.",
+        "# Row and column roles: see README.md beside this file.",
+        "schema_version: 1",
+        "face: default",
+        "description: >-",
+        "  Default adult head, about 23 cm crown to chin, with eye sockets, nostrils and mouth",
+        "  modelled as folds of the lattice sheet; eyes and teeth as components.",
+        "unit: cm",
+        "lattice:",
+        f"  crown: {_fmt(list(CROWN))}",
+        f"  creases: [{ROW['lid_margin_upper']}]   # the upper-lid margin (its normals stay sharp)",
+        "  rows:",
+    ]
+    for i in range(n):
+        pts = ", ".join(_fmt(_r(P[i, j])) for j in range(m))
+        lines.append(f"    # {i} {ROWS[i][0]}")
+        lines.append(f"    - [{pts}]")
+    lines.append("landmarks:")
+    for k, (r, c) in lm.items():
+        lines.append(f"  {k}: {{row: {r}, col: {c}}}")
+    lines.append("components:")
+    lines += _emit(components(P), 1)
+    lines.append("jaw:")
+    lines += _emit(jaw(P, thetas, lm), 1)
+    lines.append("neck:")
+    lines.append(f"  pivot: {_fmt(list(NECK_PIVOT))}")
+    lines.append("muscles:")
+    for name, mu in muscles(P).items():
+        lines.append(f"  {name}:")
+        lines.append(f"    side: {mu['side']}")
+        lines.append("    fibres:")
+        for f in mu["fibres"]:
+            lines.append(f"      - {{bone: {_fmt(f['bone'])}, skin: {_fmt(f['skin'])}}}")
+        lines.append(f"    max_stretch: {_fmt(mu['max_stretch'])}")
+        lines.append(f"    radius: {_fmt(mu['radius'])}")
+        b = mu["block"]
+        lines.append(f"    block: {{rows: {_fmt(b['rows'])}, cols: {_fmt(b['cols'])}}}   "
+                     f"# rows {ROWS[b['rows'][0]][0]}..{ROWS[b['rows'][1]][0]}")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    out = HERE / "default.yaml"
+    out.write_text(face_yaml(), encoding="utf-8")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,6 @@
+schema_version: 1
+timeline: smile
+description: From neutral to a full smile over one second, as the paper's Fig. 5 (24 frames).
+fps: 24
+segments:
+  - {to: happiness, over: 1.0}
