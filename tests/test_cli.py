@@ -90,3 +90,12 @@ def test_python_dash_m_entry_point(tmp_path):
     r = subprocess.run([sys.executable, "-m", "facs_engine", "render", "nothing_like_this"], capture_output=True, text=True)
     assert r.returncode == 1
     assert r.stderr.startswith("facs-engine: error: unknown target") and "Traceback" not in r.stderr
+
+
+def test_same_inputs_give_byte_identical_files(tiny_library_dir, tmp_path):
+    runs = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        assert main(["render", "wave", "--library", str(tiny_library_dir), "--face", "tiny", "--out", str(out), "--quiet"]) == 0
+        runs.append({p.name: p.read_bytes() for p in sorted(out.iterdir()) if p.suffix in (".obj", ".mtl")})
+    assert runs[0] == runs[1] and len(runs[0]) == 25

@@ -25,6 +25,7 @@ CASES = [
     # (file text, expected line, col, field, message fragment)
     ("schema_version: 1\nau: 12\nname: X\nmuscles:\n  zygomaticus_major: -1.5\n", 5, 22, "muscles.zygomaticus_major", "-1"),
     ("schema_version: 1\nau: 12\nname: X\ncolour: red\n", 4, 1, "colour", "unknown field"),
+    ("schema_version: 1\nau: 12\nname: X\nrotations: {jaww: 3}\n", 4, 13, "rotations.jaww", "did you mean 'jaw'"),
     ("schema_version: 1\nau: 12\nname: X\nmuscles:\n  zygomaticus_majr: -0.5\n", 5, 3, "muscles.zygomaticus_majr", "did you mean 'zygomaticus_major'"),
     ("schema_version: 1\nexpression: e\naus:\n  AU12: F\n", 4, 9, "aus.AU12", "letter A-E"),
     ("schema_version: 1\nexpression: e\naus:\n  AU99: C\n", 4, 3, "aus.AU99", "unknown AU AU99"),

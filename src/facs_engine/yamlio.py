@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -134,15 +135,39 @@ def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
         return model.model_validate(doc.data)
     except ValidationError as exc:
         raise DataError(
-            [doc.problem(e["loc"], _message(e), at_key=e["type"] == "extra_forbidden") for e in exc.errors()]
+            [doc.problem(e["loc"], _message(e, model), at_key=e["type"] == "extra_forbidden") for e in exc.errors()]
         ) from None
 
 
-def _message(err: dict[str, Any]) -> str:
+def _message(err: dict[str, Any], model: type[BaseModel]) -> str:
     msg = err["msg"]
     for prefix in ("Value error, ", "Assertion failed, "):
         if msg.startswith(prefix):
             msg = msg[len(prefix):]
     if err["type"] == "extra_forbidden":
-        msg = "unknown field (not part of the schema)"
+        from .suggest import did_you_mean
+
+        key = str(err["loc"][-1]) if err["loc"] else ""
+        close = did_you_mean(key, _field_names(model))
+        msg = "unknown field (not part of the schema)" + (close if "did you mean" in close else "")
     return msg
+
+
+@functools.cache
+def _field_names(model: type[BaseModel]) -> frozenset[str]:
+    """Every property name anywhere in a model's schema (for 'did you mean' on unknown keys)."""
+    names: set[str] = set()
+
+    def walk(node: Any) -> None:
+        if isinstance(node, dict):
+            props = node.get("properties")
+            if isinstance(props, dict):
+                names.update(props)
+            for v in node.values():
+                walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+
+    walk(model.model_json_schema())
+    return frozenset(names)

@@ -1,0 +1,336 @@
+"""The headless OpenGL back end: image checks that can fail, goldens per view, OSMesa and EGL.
+
+Images are small (256 x 256 or less) so the suite stays fast on llvmpipe. Goldens are renders of the
+tiny fixture face (stable, unlike the shipped face, which is still being tuned); rewrite them with
+``python -m facs_engine_plugins.headless --regenerate-goldens`` (or FACS_REGENERATE_GOLDENS=1 pytest
+tests/plugins/test_headless.py -k golden) and look at the PNGs before committing them.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("moderngl")
+
+from facs_engine.api import load_library, render  # noqa: E402
+from facs_engine.errors import FacsError  # noqa: E402
+from facs_engine.intensity import parse_au_list  # noqa: E402
+from facs_engine.plugins import Plugins  # noqa: E402
+from facs_engine.rig import Rig  # noqa: E402
+from facs_engine.scheduler import Scheduler  # noqa: E402
+from facs_engine_plugins import headless  # noqa: E402
+from facs_engine_plugins.gl_context import create_context  # noqa: E402
+from facs_engine_plugins.gl_scene import CAMERAS, SceneRenderer, draw_ranges  # noqa: E402
+from facs_engine_plugins.png import encode_png, read_png, write_png  # noqa: E402
+
+pytestmark = pytest.mark.gl
+
+GOLDENS = Path(__file__).parent / "goldens"
+REGENERATE = os.environ.get("FACS_REGENERATE_GOLDENS") == "1"
+SIZE = 256
+
+
+def _gl_available(kind: str) -> bool:
+    try:
+        create_context(kind).release()
+        return True
+    except FacsError:
+        return False
+
+
+# -- shared renderers -------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def shipped():
+    lib = load_library()
+    if "smile" not in lib.timelines or "happiness" not in lib.expressions:
+        pytest.skip("the shipped library has no smile timeline / happiness expression yet")
+    kinds = Plugins(entry_points=False).actuator_kinds()
+    rig = Rig(lib.face(None), lib.action_units(), kinds)
+    return lib, rig
+
+
+@pytest.fixture(scope="module")
+def default_renderer(shipped):
+    lib, rig = shipped
+    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, lighting="symmetric", gl="osmesa")
+    yield r
+    r.release()
+
+
+def _foreground(img: np.ndarray, bg: tuple[float, float, float]) -> np.ndarray:
+    ref = np.round(np.asarray(bg) * 255).astype(int)
+    return np.abs(img.astype(int) - ref).max(axis=2) > 6
+
+
+def _asymmetry(img: np.ndarray) -> float:
+    """Fraction of pixels that differ clearly (> 32 of 255 in a channel) from their left-right mirror."""
+    a = img.astype(np.int32)
+    return float((np.abs(a - a[:, ::-1]).max(axis=2) > 32).mean())
+
+
+# -- the default face -------------------------------------------------------------------------------
+def test_neutral_face_fills_a_sensible_part_of_the_frame(default_renderer, shipped):
+    _, rig = shipped
+    img = default_renderer.image(rig.rest, "front")
+    fg = _foreground(img, default_renderer.background)
+    frac = fg.mean()
+    assert 0.2 < frac < 0.75, frac
+    rows, cols = np.flatnonzero(fg.any(axis=1)), np.flatnonzero(fg.any(axis=0))
+    # The head is framed with a small margin on the tall side and centred left-right.
+    assert rows[0] <= 0.1 * SIZE and rows[-1] >= 0.9 * SIZE
+    centre = (cols[0] + cols[-1]) / 2
+    assert abs(centre - (SIZE - 1) / 2) <= 2
+    # Shaded, not flat: the face has a real range of tones.
+    lum = img[fg].mean(axis=1)
+    assert lum.max() - lum.min() > 80
+
+
+def test_front_view_is_symmetric_for_a_bilateral_expression_only(default_renderer, shipped):
+    lib, rig = shipped
+    neutral = _asymmetry(default_renderer.image(rig.rest, "front"))
+    both = _asymmetry(default_renderer.image(rig.pose(lib.expression_aus("happiness")).vertices, "front"))
+    one = _asymmetry(default_renderer.image(rig.pose(parse_au_list("L12+L6D")).vertices, "front"))
+    # Symmetric lighting, a mirror-symmetric mesh and triangulation: only anti-aliased edges differ.
+    assert neutral < 0.001, neutral
+    assert both < 0.001, both
+    assert one > max(4 * both, 0.0015), (one, both)
+
+
+def _smile_frames(lib, rig):
+    from facs_engine.api import resolve_target
+
+    target = resolve_target("smile", lib)
+    frames = list(Scheduler(rig, lib).frames(target.states, target.fps))
+    return frames
+
+
+def test_smile_moves_the_mouth_corners_up(default_renderer, shipped):
+    lib, rig = shipped
+    frames = _smile_frames(lib, rig)
+    first, last = frames[0].vertices, frames[-1].vertices
+    cam = default_renderer.camera("front")
+    img0 = default_renderer.image(first, "front")
+    img1 = default_renderer.image(last, "front")
+    for side in ("L", "R"):
+        p0 = cam.project(rig.landmark(first, f"mouth_corner.{side}"), SIZE, SIZE)[0]
+        p1 = cam.project(rig.landmark(last, f"mouth_corner.{side}"), SIZE, SIZE)[0]
+        assert p1[1] < p0[1] - 1.5, (side, p0, p1)  # image y grows downward
+        assert abs(p1[0] - p0[0]) < 8
+        # The pixels there changed: the dark lip line left its old place near the corner.
+        x = int(round((p0[0] + p1[0]) / 2))
+        y0, y1 = int(round(p0[1])), int(round(p1[1]))
+        lo, hi = min(y0, y1) - 6, max(y0, y1) + 6
+        col0 = img0[lo:hi, x - 1 : x + 2].astype(float).mean(axis=(1, 2))
+        col1 = img1[lo:hi, x - 1 : x + 2].astype(float).mean(axis=(1, 2))
+        assert np.abs(col0 - col1).max() > 8, side
+        # The line's darkest row went up (or stayed), never down.
+        assert np.argmin(col1) <= np.argmin(col0) + 1, (side, np.argmin(col0), np.argmin(col1))
+
+
+def test_iris_is_visible_in_the_front_view(default_renderer, shipped):
+    _, rig = shipped
+    mesh = rig.mesh
+    img = default_renderer.image(rig.rest, "front")
+    cam = default_renderer.camera("front")
+    for name, colour in mesh.iris_colors.items():
+        part = mesh.part(name)
+        a, b = part.vertices
+        verts = rig.rest[a:b]
+        front = verts[np.argmax(verts[:, 2])]  # the pupil's pole, on the gaze axis
+        x, y = cam.project(front, SIZE, SIZE)[0]
+        patch = img[int(y) - 3 : int(y) + 4, int(x) - 3 : int(x) + 4].reshape(-1, 3).astype(int)
+        assert patch.sum(axis=1).min() < 150, (name, "no dark pupil")
+        want = np.argmax(colour)
+        chan = patch[:, want]
+        others = np.delete(patch, want, axis=1).max(axis=1)
+        assert (chan > others + 8).any(), (name, "no iris-coloured pixel", patch)
+
+
+# -- goldens (tiny fixture face) ---------------------------------------------------------------------
+def _tiny(tmp_path_factory):
+    from conftest import TINY_FILES, tiny_face_dict  # tests/conftest.py: the tiny face and its library
+    from ruamel.yaml import YAML
+
+    from facs_engine.library import Library
+
+    root = tmp_path_factory.mktemp("tinylib")
+    (root / "faces").mkdir()
+    face = tiny_face_dict()
+    face["components"]["eye"]["place"]["translate"] = [3.0, 2.0, 7.8]  # out of the skin, so it shows
+    with open(root / "faces" / "tiny.yaml", "w") as fh:
+        YAML().dump(face, fh)
+    for rel, text in TINY_FILES.items():
+        p = root / rel
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(text)
+    lib = Library.load([root], shipped=False, actuator_kinds=Plugins(entry_points=False).actuator_kinds())
+    rig = Rig(lib.face("tiny"), lib.action_units(), Plugins(entry_points=False).actuator_kinds())
+    return lib, rig, root
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    return _tiny(tmp_path_factory)
+
+
+GOLDEN_W, GOLDEN_H = 160, 128
+
+
+def _golden_render(rig, lib, camera: str, gl: str) -> np.ndarray:
+    verts = rig.pose(lib.expression_aus("grin_open")).vertices
+    r = SceneRenderer(rig.mesh, width=GOLDEN_W, height=GOLDEN_H, creases=rig.face.lattice.creases, gl=gl)
+    try:
+        return r.image(verts, camera)
+    finally:
+        r.release()
+
+
+def _compare(img: np.ndarray, path: Path) -> None:
+    if REGENERATE:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_png(path, img, level=9)
+        return
+    if not path.is_file():
+        pytest.fail(f"no golden {path}: run python -m facs_engine_plugins.headless --regenerate-goldens")
+    want = read_png(path)
+    assert want.shape == img.shape
+    diff = np.abs(want.astype(int) - img.astype(int))
+    # llvmpipe is deterministic on one machine; allow for other Mesa builds' rounding and MSAA patterns.
+    assert diff.mean() < 1.0, (path.name, diff.mean())
+    assert (diff.max(axis=2) > 40).mean() < 0.005, (path.name, (diff.max(axis=2) > 40).mean())
+
+
+@pytest.mark.parametrize("camera", CAMERAS)
+def test_golden_image_per_view(tiny, camera):
+    lib, rig, _ = tiny
+    _compare(_golden_render(rig, lib, camera, "auto"), GOLDENS / f"tiny_{camera}.png")
+
+
+@pytest.mark.parametrize("gl", ["osmesa", "egl"])
+def test_golden_under_osmesa_and_egl(tiny, gl):
+    if not _gl_available(gl):
+        pytest.fail(f"no {gl} context: install {'libosmesa6' if gl == 'osmesa' else 'libegl1 libegl-mesa0'} (scripts/bootstrap.sh)")
+    lib, rig, _ = tiny
+    glc = create_context(gl)
+    try:
+        assert glc.kind == gl
+        assert "llvmpipe" in glc.renderer or glc.renderer  # whatever the driver, it renders
+    finally:
+        glc.release()
+    img = _golden_render(rig, lib, "front", gl)
+    if REGENERATE:
+        return
+    _compare(img, GOLDENS / "tiny_front.png")
+
+
+def test_gl_option_unknown_kind_is_a_user_error():
+    with pytest.raises(FacsError, match="osmesa"):
+        create_context("vulkan")
+
+
+# -- the back end through the API ----------------------------------------------------------------------
+def test_backend_writes_png_frames_and_mp4(tiny, tmp_path):
+    lib, rig, root = tiny
+    out = tmp_path / "wave"
+    res = render("wave", backend="headless", out=out, library=lib, face="tiny", progress=False,
+                 options={"width": 64, "height": 48, "mp4": True, "samples": 2, "camera": "four"})
+    names = sorted(p.name for p in out.iterdir())
+    pngs = [n for n in names if n.endswith(".png")]
+    assert len(pngs) == res.frames > 1
+    assert pngs[0] == "frame_0000.png" and pngs[-1] == f"frame_{res.frames - 1:04d}.png"
+    assert "wave.mp4" in names
+    assert not [n for n in names if n.startswith(".")], names
+    img = read_png(out / pngs[-1])
+    assert img.shape == (48, 64, 3)
+    data = (out / "wave.mp4").read_bytes()
+    assert data[4:8] == b"ftyp" and len(data) > 500
+
+    # A shorter rerun into the same folder removes the frames it did not write.
+    (out / "frame_0099.png").write_bytes(b"stale")
+    render("AU1C", backend="headless", out=out, library=lib, face="tiny", progress=False,
+           options={"width": 32, "height": 32, "prefix": "frame_"})
+    assert sorted(p.name for p in out.glob("frame_*.png")) == ["frame_0000.png"]
+
+
+def test_backend_options_are_checked(tiny, tmp_path):
+    lib, *_ = tiny
+    for bad in ({"widht": 10}, {"camera": "back"}, {"shading": "flat"}, {"background": "mauve"}, {"gl": "x"}):
+        with pytest.raises(FacsError):
+            render("grin", backend="headless", out=tmp_path / "x", library=lib, face="tiny", progress=False, options=bad)
+    assert not (tmp_path / "x").exists()
+
+
+def test_failed_run_leaves_no_mp4(tiny, tmp_path):
+    lib, rig, _ = tiny
+    scheduler = Scheduler(rig, lib)
+    states = [lib.expression_aus("grin")] * 3
+    info = scheduler.info("boom", 24.0, 3)
+    be = headless.Headless(headless.Headless.parse_options({"width": 32, "height": 32, "mp4": True}), tmp_path / "o")
+
+    def frames():
+        for k, f in enumerate(scheduler.frames(states, 24.0)):
+            if k == 2:
+                raise RuntimeError("boom")
+            yield f
+
+    from facs_engine.backend import run_backend
+
+    with pytest.raises(RuntimeError):
+        run_backend(be, info, frames())
+    names = sorted(p.name for p in (tmp_path / "o").iterdir())
+    assert names == ["frame_0000.png", "frame_0001.png"], names
+
+
+# -- renderer internals ------------------------------------------------------------------------------
+def test_only_changed_vertex_blocks_are_uploaded(tiny):
+    lib, rig, _ = tiny
+    r = SceneRenderer(rig.mesh, width=32, height=32, occlusion=0.0)
+    try:
+        v = rig.rest.copy()
+        r.set_vertices(v)
+        before = r.timings.uploaded_bytes
+        r.set_vertices(v)
+        assert r.timings.uploaded_bytes == before  # nothing moved, nothing sent
+        v[3, 0] += 0.5
+        r.set_vertices(v)
+        sent = r.timings.uploaded_bytes - before
+        assert 0 < sent <= 2 * r.BLOCK * (12 + 16) * 2  # a block or two of positions and normals, not all
+    finally:
+        r.release()
+
+
+def test_materials_cover_every_triangle_once(tiny):
+    _, rig, _ = tiny
+    ranges = draw_ranges(rig.mesh)
+    covered = np.zeros(len(rig.mesh.triangles) * 3, dtype=int)
+    for rg in ranges:
+        covered[rg.first : rg.first + rg.count] += 1
+    assert (covered == 1).all()
+    assert {rg.material for rg in ranges} >= {"skin", "sclera", "iris", "pupil"}
+
+
+def test_png_round_trip():
+    rng = np.random.default_rng(1)
+    for shape in ((5, 7, 3), (4, 3), (3, 9, 4)):
+        img = rng.integers(0, 256, size=shape, dtype=np.uint8)
+        data = encode_png(img)
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        import tempfile
+
+        with tempfile.NamedTemporaryFile(suffix=".png") as fh:
+            fh.write(data)
+            fh.flush()
+            back = read_png(fh.name)
+        assert np.array_equal(back.reshape(img.shape), img)
+
+
+def test_regenerate_goldens_command_exists():
+    out = subprocess.run(
+        [os.sys.executable, "-m", "facs_engine_plugins.headless", "--help"], capture_output=True, text=True, check=True
+    )
+    assert "--regenerate-goldens" in out.stdout
