@@ -88,7 +88,7 @@ class Rig:
                 lower.append(-1.0)
                 upper.append(mu.max_stretch)
                 self._base_index.setdefault(mname, []).append((k, side))
-                form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params))
+                form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params, face, topo))
                 if isinstance(form, FibreForm):
                     # Fibres of one muscle share its c, so their fields sum into one operator column.
                     fld = np.asarray(form.weights, dtype=np.float64) @ np.asarray(form.vectors, dtype=np.float64)

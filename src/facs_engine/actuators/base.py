@@ -30,6 +30,8 @@ class ActuatorContext:
     vertices : (K,) int32 skin vertex indices inside the muscle's block on this side
     rest : (V_skin, 3) float64 rest positions of the skin
     params : the kind's validated ``Params`` model, or None
+    face : the whole face rig (components, landmarks, lattice), for kinds that need more context
+    topology : the skin's SkinTopology (rows, cols, sides of every vertex)
     """
 
     name: str
@@ -40,6 +42,8 @@ class ActuatorContext:
     vertices: np.ndarray
     rest: np.ndarray
     params: BaseModel | None
+    face: Any = None
+    topology: Any = None
 
 
 @dataclass(frozen=True)
