@@ -45,6 +45,8 @@ def test_render_a_timeline_file(tiny_library_dir, tmp_path):
         (["render", "grin", "--set", "novalue"], "write KEY=VALUE"),
         (["render", "missing.yaml"], "missing.yaml: no such file"),
         (["render", "grin", "--face", "tinyy"], "did you mean 'tiny'"),
+        (["render", "AU1+AU99"], "unknown AU AU99 (known: AU1, AU2, AU4, AU6, AU10"),
+        (["render", "grin", "--fps", "0"], "must be in (0, 1000]"),
     ],
 )
 def test_user_errors_are_one_line_and_write_nothing(tiny_library_dir, tmp_path, capsys, args, fragment):
@@ -58,6 +60,13 @@ def test_user_errors_are_one_line_and_write_nothing(tiny_library_dir, tmp_path, 
     assert fragment in err, err
     assert "Traceback" not in err
     assert not out.exists()
+
+
+def test_render_with_no_target_is_the_neutral_default_face(tmp_path, capsys):
+    assert main(["render", "--out", str(tmp_path / "n")]) == 0
+    manifest = json.loads((tmp_path / "n" / "manifest.json").read_text())
+    assert manifest["frame_count"] == 1 and manifest["face"] == "default"
+    assert manifest["frames"][0]["intensities"] == {}
 
 
 def test_clamping_is_reported(tiny_library_dir, tmp_path, capsys):

@@ -116,6 +116,8 @@ def render(
     opts = cls.parse_options(options or {})
     resolved = resolve_target(target, library, fps)
     rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
+    # Every AU the frames use must be posable before the back end writes anything.
+    rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
     scheduler = Scheduler(rig, library)
     info = scheduler.info(resolved.name, resolved.fps, len(resolved.states))

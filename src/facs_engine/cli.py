@@ -28,6 +28,16 @@ def _settings(pairs: Sequence[str]) -> dict[str, object]:
     return out
 
 
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0 < v <= 1000:
+        raise argparse.ArgumentTypeError(f"{text} must be in (0, 1000]")
+    return v
+
+
 def _parser(plugins=None) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="facs-engine", description="Animate a human face from FACS action units.")
     p.add_argument("--version", action="version", version=f"facs-engine {__version__}")
@@ -41,7 +51,7 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     r.add_argument("--face", help="face name or face file (default: the shipped default face)")
     r.add_argument("--backend", default="obj", help="output back end (see 'facs-engine backends'; default obj)")
     r.add_argument("--out", type=Path, help="output folder (default out/<target>)")
-    r.add_argument("--fps", type=float, help="frames per second (default: the timeline's, 24)")
+    r.add_argument("--fps", type=_positive, help="frames per second (default: the timeline's, 24)")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="back-end option")
     r.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
@@ -68,7 +78,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     known, _ = pre.parse_known_args(argv)
     try:
         plugins = _plugins(known.plugins_dir)
-        args = _parser(plugins).parse_args(argv)
+        try:
+            args = _parser(plugins).parse_args(argv)
+        except SystemExit as exc:  # argparse has printed its usage error (or --help)
+            return int(exc.code or 0)
         if hasattr(args, "run"):
             return int(args.run(args) or 0)
         return _run(args, plugins)

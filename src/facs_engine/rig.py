@@ -127,6 +127,7 @@ class Rig:
     # -- AU table ----------------------------------------------------------------------------------
     def _compile_aus(self, aus: dict[int, ActionUnit]) -> None:
         self.au_numbers = tuple(sorted(aus))
+        self._au_index = {n: a for a, n in enumerate(self.au_numbers)}
         self.action_units = {n: aus[n] for n in self.au_numbers}
         K, A = len(self.actuators), len(self.au_numbers)
         # c = left_table @ u_left + right_table @ u_right: .L actuators follow the left side, .R the right.
@@ -145,19 +146,25 @@ class Rig:
                     (self._left if side == "L" else self._right)[k, a] += w
             self._rot[a] = [getattr(au.rotations, ch) for ch in ROTATION_CHANNELS]
 
-    def intensity_vectors(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray]:
-        """(A,) left and right intensity vectors from AU intensities; a bilateral AU adds to both sides."""
-        index = {n: a for a, n in enumerate(self.au_numbers)}
-        left = np.zeros(len(index))
-        right = np.zeros(len(index))
-        for ref, v in intensities.items():
-            if ref.number not in index:
+    def check_aus(self, refs) -> None:
+        """Raise FacsError for an AU this rig cannot pose (unknown, or driving muscles the face lacks)."""
+        for ref in refs:
+            if ref.number not in self._au_index:
                 known = [f"AU{n}" for n in self.au_numbers]
                 raise FacsError(f"unknown AU {ref}" + did_you_mean(f"AU{ref.number}", known))
-            if v and ref.number in self.unavailable:
+            if ref.number in self.unavailable:
                 missing = ", ".join(self.unavailable[ref.number])
                 raise FacsError(f"{ref} drives muscle(s) {missing}, which face {self.face.face!r} does not have")
-            a = index[ref.number]
+
+    def intensity_vectors(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray]:
+        """(A,) left and right intensity vectors from AU intensities; a bilateral AU adds to both sides."""
+        self.check_aus([ref for ref, v in intensities.items() if v])
+        left = np.zeros(len(self.au_numbers))
+        right = np.zeros(len(self.au_numbers))
+        for ref, v in intensities.items():
+            if not v:
+                continue
+            a = self._au_index[ref.number]
             if ref.side in ("", "L"):
                 left[a] += v
             if ref.side in ("", "R"):

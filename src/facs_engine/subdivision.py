@@ -25,9 +25,10 @@ One level on a range ``P(first) .. P(last)`` (a polygon along the refined direct
     the curve is pulled toward the kept end point (the end piece becomes a tighter quadratic plus a
     short straight run along the first segment). It still passes through the midpoints
     (P(first-1) + P(first))/2 and (P(first) + P(first+1))/2 with C's tangents there, so the curve
-    stays C1. At the same design coordinate the deviation is below 1/4 |P(first-1) - 2 P(first) +
-    P(first+1)| (the corner's second difference; as levels grow the curve tends to interpolate the
-    kept end point). A range starting at row 0 (or ending on the last row) has no end piece on that
+    stays C1, and it lies within Hausdorff distance |D| / 8 of C's end piece, where
+    D = P(first-1) - 2 P(first) + P(first+1) is the corner's second difference (as levels grow the
+    end piece tends to the corner's control polygon: the curve comes to interpolate P(first)).
+    A straight run (D = 0) is reproduced exactly, as a point set. A range starting at row 0 (or ending on the last row) has no end piece on that
     side: the open polygon's B-spline starts at t = 1/2, so it is preserved right up to its start.
     Across the midline (the mirrored ring) a range starting at column 0 changes the ring's piece
     around the midline, symmetrically on both halves.
@@ -74,6 +75,8 @@ crossed, and no triangle changes orientation.
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
 
@@ -256,6 +259,24 @@ def map_falloff(params: np.ndarray, edge: int, new_edge: int, fade: int, inward:
     return max(1, abs(nearest_index(params, edge + inward * fade) - new_edge))
 
 
+@contextmanager
+def _gc_paused():
+    """Building millions of small lists makes the cyclic collector run over and over; pause it."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def lattice_rows(half: np.ndarray) -> list[list[tuple[float, float, float]]]:
+    """(n, m, 3) array -> ``Lattice.rows`` (lists of (x, y, z) tuples), fast for millions of points."""
+    with _gc_paused():
+        return [list(map(tuple, row)) for row in np.asarray(half, dtype=np.float64).tolist()]
+
+
 @dataclass(frozen=True)
 class Refinement:
     """A refined face and the parametric coordinates of its lattice.
@@ -310,19 +331,19 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
     if validate:
         d = face.model_dump(exclude_unset=True)
         d.pop("subdivision", None)
-        d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases}
         d["landmarks"] = landmarks
         d["muscles"] = muscles
         if jaw is not None:
             d["jaw"] = jaw
-        new = FaceRig.model_validate(d)
+        with _gc_paused():
+            d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases}
+            new = FaceRig.model_validate(d)
     else:
-        rows = [[tuple(p) for p in row] for row in half.tolist()]
-        lattice = Lattice.model_construct(
-            {"crown", "rows", "creases"}, crown=lat.crown, rows=rows, creases=creases
-        )
         from .models.face import Jaw, LatticePoint, Muscle
 
+        lattice = Lattice.model_construct(
+            {"crown", "rows", "creases"}, crown=lat.crown, rows=lattice_rows(half), creases=creases
+        )
         update: dict[str, Any] = {
             "lattice": lattice,
             "landmarks": {k: LatticePoint(**v) for k, v in landmarks.items()},
