@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sourced by scripts/demo and scripts/test: makes .venv with the project installed, installing what a
-# fresh Debian machine lacks (python3-venv) when run as root. Idempotent and quick when nothing changed.
+# fresh Debian machine lacks when run as root: python3-venv, and for the OpenGL back ends (headless,
+# viewer) OSMesa, EGL and Mesa's llvmpipe driver, Xvfb (viewer tests) and the X libraries that the
+# glfw wheel's bundled libglfw loads. Idempotent and quick when nothing changed.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -8,13 +10,21 @@ PY="${PYTHON:-python3}"
 
 need_apt=()
 "$PY" -c 'import venv, ensurepip' 2>/dev/null || need_apt+=(python3-venv)
+if command -v dpkg-query >/dev/null; then
+  for pkg in libosmesa6 libegl1 libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri xvfb xauth \
+             libx11-6 libxrandr2 libxinerama1 libxcursor1 libxi6; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need_apt+=("$pkg")
+  done
+fi
 if [ ${#need_apt[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
     echo "bootstrap: installing ${need_apt[*]} (apt)" >&2
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
-  else
+  elif [[ " ${need_apt[*]} " == *" python3-venv "* ]]; then
     echo "bootstrap: please install ${need_apt[*]} (e.g. sudo apt-get install ${need_apt[*]})" >&2
     exit 1
+  else
+    echo "bootstrap: warning: the OpenGL back ends need ${need_apt[*]} (sudo apt-get install ${need_apt[*]})" >&2
   fi
 fi
 
@@ -30,6 +40,6 @@ want="$(cat pyproject.toml | sha256sum | cut -d' ' -f1)"
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "bootstrap: installing facs-engine and its dependencies into .venv" >&2
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
-  .venv/bin/python -m pip install -q -e '.[test]'
+  .venv/bin/python -m pip install -q -e '.[test,render]'
   echo "$want" > "$stamp"
 fi

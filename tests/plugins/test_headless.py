@@ -49,9 +49,9 @@ def shipped():
     lib = load_library()
     if "smile" not in lib.timelines or "happiness" not in lib.expressions:
         pytest.skip("the shipped library has no smile timeline / happiness expression yet")
-    kinds = Plugins(entry_points=False).actuator_kinds()
-    rig = Rig(lib.face(None), lib.action_units(), kinds)
-    return lib, rig
+    from facs_engine.api import load_rig
+
+    return lib, load_rig(library=lib)  # the installed actuator kinds (the default face uses plugin kinds)
 
 
 @pytest.fixture(scope="module")
@@ -226,6 +226,37 @@ def test_golden_under_osmesa_and_egl(tiny, gl):
     if REGENERATE:
         return
     _compare(img, GOLDENS / "tiny_front.png")
+
+
+def test_no_gl_at_all_names_the_packages(monkeypatch):
+    from facs_engine_plugins import gl_context
+
+    def missing(*a, **k):
+        raise OSError("cannot open shared object file")
+
+    monkeypatch.setattr(gl_context, "_osmesa", missing)
+    monkeypatch.setattr(gl_context, "_egl", missing)
+    with pytest.raises(FacsError) as exc:
+        gl_context.create_context("auto")
+    assert "libosmesa6" in str(exc.value) and "libegl1" in str(exc.value)
+    with pytest.raises(FacsError, match="libegl1"):
+        gl_context.create_context("egl")
+
+
+@pytest.mark.parametrize("opts", [
+    {"samples": 0, "supersample": 2, "shading": "phong"},
+    {"samples": 4, "supersample": 2, "camera": "perspective", "wireframe": True, "background": "#203040"},
+])  # fmt: skip
+def test_other_render_paths_produce_a_face(tiny, tmp_path, opts):
+    lib, rig, _ = tiny
+    render("grin", backend="headless", out=tmp_path, library=lib, face="tiny", progress=False,
+           options={"width": 48, "height": 40, **opts})
+    img = read_png(tmp_path / "frame_0000.png")
+    assert img.shape == (40, 48, 3)
+    bg = np.array([int(opts.get("background", "#9ea1a6")[k : k + 2], 16) for k in (1, 3, 5)])
+    corner = img[0, 0].astype(int)
+    assert np.abs(corner - bg).max() <= 2  # the background colour, sRGB in = sRGB out
+    assert (np.abs(img.astype(int) - bg).max(axis=2) > 20).mean() > 0.2  # and a face
 
 
 def test_gl_option_unknown_kind_is_a_user_error():
