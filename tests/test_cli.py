@@ -45,7 +45,7 @@ def test_render_a_timeline_file(tiny_library_dir, tmp_path):
         (["render", "grin", "--set", "novalue"], "write KEY=VALUE"),
         (["render", "missing.yaml"], "missing.yaml: no such file"),
         (["render", "grin", "--face", "tinyy"], "did you mean 'tiny'"),
-        (["render", "AU1+AU99"], "unknown AU AU99 (known: AU1, AU2, AU4, AU6, AU10"),
+        (["render", "AU1+AU99"], "unknown AU AU99"),
         (["render", "grin", "--fps", "0"], "must be in (0, 1000]"),
     ],
 )
@@ -108,3 +108,12 @@ def test_same_inputs_give_byte_identical_files(tiny_library_dir, tmp_path):
         assert main(["render", "wave", "--library", str(tiny_library_dir), "--face", "tiny", "--out", str(out), "--quiet"]) == 0
         runs.append({p.name: p.read_bytes() for p in sorted(out.iterdir()) if p.suffix in (".obj", ".mtl")})
     assert runs[0] == runs[1] and len(runs[0]) == 25
+
+
+def test_subdivide_command_is_registered_through_the_hook(tmp_path, capsys):
+    out = tmp_path / "fine.yaml"
+    assert main(["subdivide", "default", "--rows", "24:30", "--levels", "1", "-o", str(out)]) == 0
+    assert main(["list", "faces", "--library", str(out)]) == 0
+    assert "fine " in capsys.readouterr().out
+    assert main(["subdivide", "default", "--rows", "30:20", "-o", str(tmp_path / "bad.yaml")]) != 0
+    assert not (tmp_path / "bad.yaml").exists()

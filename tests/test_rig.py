@@ -173,3 +173,14 @@ def test_jaw_edge_ramp():
 
     w = edge_ramp(np.arange(0, 12), first=2, last=9, fade_first=1, fade_last=3)
     assert w.tolist() == [0, 0, 0.5, 1, 1, 1, 1, 0.75, 0.5, 0.25, 0, 0]
+
+
+def test_face_file_subdivision_is_applied_at_compile(tiny_face):
+    refined = tiny_face.model_copy(update={"subdivision": [{"rows": (1, 6), "levels": 1}]})
+    refined = type(tiny_face).model_validate(refined.model_dump())
+    coarse_rig, fine_rig = Rig(tiny_face, AUS, KINDS), Rig(refined, AUS, KINDS)
+    assert fine_rig.face.lattice.shape[0] > coarse_rig.face.lattice.shape[0]
+    assert fine_rig.face.subdivision == []
+    a = coarse_rig.landmark(coarse_rig.pose("AU1").vertices, "cheek.L") - coarse_rig.landmark(coarse_rig.rest, "cheek.L")
+    b = fine_rig.landmark(fine_rig.pose("AU1").vertices, "cheek.L") - fine_rig.landmark(fine_rig.rest, "cheek.L")
+    assert np.linalg.norm(a) > 0.1 and np.linalg.norm(a - b) < 0.25 * np.linalg.norm(a)

@@ -31,10 +31,15 @@ class Plugins:
     def __init__(self, entry_points: bool = True):
         self.pm = pluggy.PluginManager(ENTRY_POINT_GROUP)
         self.pm.add_hookspecs(hookspecs)
-        from . import actuators
+        from . import actuators, subdivision_cli
 
+        # The core's own plugins register through the same hooks as everyone else's.
         self.pm.register(actuators, name="facs_engine.actuators")
-        self._sources: dict[str, str] = {"facs_engine.actuators": "built-in (facs_engine.actuators)"}
+        self.pm.register(subdivision_cli, name="facs_engine.subdivision_cli")
+        self._sources: dict[str, str] = {
+            "facs_engine.actuators": "built-in (facs_engine.actuators)",
+            "facs_engine.subdivision_cli": "built-in (facs_engine.subdivision_cli)",
+        }
         #: Entry points that failed to import: name -> why. Reported by ``facs-engine backends``.
         self.broken: dict[str, str] = {}
         if entry_points:

@@ -59,6 +59,11 @@ class Rig:
             from .plugins import Plugins
 
             actuator_kinds = Plugins().actuator_kinds()
+        if face.subdivision:
+            from .subdivision import refine_face
+
+            # Indices in the file are design-lattice indices; refinement re-indexes them all.
+            face = refine_face(face)
         self.face = face
         self.mesh: FaceMesh = build_face_mesh(face)
         topo = self.mesh.skin

@@ -47,11 +47,17 @@ Step ranges, blocks, landmarks, creases and the jaw block are written against th
 resolved through these params:
 
 * a step's design range [a, b] acts on the current indices whose param lies in [a, b];
-* a block rows [i1, i2] (cols alike) becomes all new rows with param in [i1, i2]; a one-row block whose
-  row was cut away (param i1 no longer exists) takes the two new rows nearest to it, one either side;
+* a block rows [i1, i2] (cols alike) becomes all new rows with param in [i1 - 1/2, i2 + 1/2): each
+  design row owns the parametric interval [i - 1/2, i + 1/2), a partition of the lattice, so the block
+  covers the same part of the surface, adjacent blocks stay adjacent (no gap, no overlap), blocks that
+  share a row share the new rows around it, and a cut one-row block keeps its two nearest new rows;
 * a landmark (row, col) goes to the new row and column whose param is nearest (equal, for a point
-  that survives exactly); a tie (the coarse point was cut: its two nearest new points lie at +-d)
-  goes to the lower index, toward the crown / the front midline;
+  that survives exactly); a tie (the coarse point was cut: its two nearest new points lie at +-d,
+  d < 1/2) goes to the lower index (toward the crown / the front midline). Either way the landmark
+  stays inside every block it was in, since those blocks own [k - 1/2, k + 1/2) around it;
+* an actuator's ``params`` follow a naming convention (:func:`remap_params`): ints under ``row`` /
+  ``*_row`` (``col`` / ``*_col``) are design indices -> nearest new index; ``row_weights`` /
+  ``col_weights`` (one value per block row / column) are resampled at the new rows' params;
 * the jaw's falloffs (counted in rows and columns) are rescaled so the fade reaches full weight at
   the same design row / column (the fade's shape, being index-based, follows the new spacing).
 
@@ -61,8 +67,10 @@ kept like a range end. It survives exactly (same points, integer param), so it i
 the same place, and the lid's edge still reads as an edge: the lid rows above it (whose quads its
 normals use) are refined, the edge itself is not rounded off. Cutting it instead would replace the
 edge by two rows at c -+ 1/4 (a rounded margin, with no row on the edge and no symmetric choice of a
-new crease row). The price: the B-spline also changes on the piece around a crease row, as at a range
-end (documented above).
+new crease row). The same holds for the rows (columns) an actuator's params name (``*_row`` /
+``*_col``, e.g. an eyelid's ``margin_row`` and ``opposite_row``): they are feature lines the actuator
+measures, so they are kept exactly too (:func:`feature_lines`). The price: the B-spline also changes
+on the piece around a breakpoint, as at a range end (documented above).
 
 Poles, midline, cavities. The crown is never part of a polygon (the end rule never needs a point
 beyond the range), so it does not move, and row 0 survives when it starts a range: the fan is rebuilt
@@ -184,6 +192,7 @@ def subdivide_lattice(
     steps: Iterable[Any],
     *,
     creases: Iterable[int] = (),
+    break_cols: Iterable[int] = (),
     row_params: np.ndarray | None = None,
     col_params: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -191,7 +200,8 @@ def subdivide_lattice(
     to a designed half (n, m, 3).
 
     Ranges are in design-lattice indices (the coordinates of ``row_params`` / ``col_params``, default
-    the input's own indices); ``creases`` (design rows) are kept as breakpoints of row steps.
+    the input's own indices); ``creases`` (design rows) are kept as breakpoints of row steps and
+    ``break_cols`` (design columns) as breakpoints of column steps: they survive exactly.
 
     Returns ``(new_half (n', m', 3), row_params (n',), col_params (m',))``.
     """
@@ -202,6 +212,7 @@ def subdivide_lattice(
     rp = np.arange(n, dtype=np.float64) if row_params is None else np.asarray(row_params, dtype=np.float64)
     cp = np.arange(m, dtype=np.float64) if col_params is None else np.asarray(col_params, dtype=np.float64)
     creases = sorted(set(int(c) for c in creases))
+    break_cols = sorted(set(int(c) for c in break_cols))
     steps = [_as_step(s) for s in steps]
     # Check every range first (design ranges are bounded by the design lattice, which refinement keeps).
     for s in steps:
@@ -213,16 +224,42 @@ def subdivide_lattice(
         if s.cols is not None:
             f, l = current_range(cp, *s.cols, what="cols")
             _guard(pts.shape[0] * (pts.shape[1] + (l - f) * (2**s.levels - 1)))
-            pts, cp = chaikin_range(pts, f, l, s.levels, params=cp, axis=1)
+            breaks = _surviving(cp, break_cols)
+            pts, cp = chaikin_range(pts, f, l, s.levels, params=cp, breaks=breaks, axis=1)
             # Midline columns can only be kept range ends; make the invariant explicit.
             pts[:, 0, 0] = 0.0
             pts[:, -1, 0] = 0.0
         if s.rows is not None:
             f, l = current_range(rp, *s.rows, what="rows")
             _guard((pts.shape[0] + (l - f) * (2**s.levels - 1)) * pts.shape[1])
-            breaks = [int(np.argmin(np.abs(rp - c))) for c in creases if np.min(np.abs(rp - c)) <= TOL]
-            pts, rp = chaikin_range(pts, f, l, s.levels, params=rp, breaks=breaks, axis=0)
+            pts, rp = chaikin_range(pts, f, l, s.levels, params=rp, breaks=_surviving(rp, creases), axis=0)
     return pts, rp, cp
+
+
+def _surviving(params: np.ndarray, design: list[int]) -> list[int]:
+    """Current indices of the design indices that still exist exactly."""
+    out = []
+    for c in design:
+        d = np.abs(params - c)
+        k = int(np.argmin(d))
+        if d[k] <= TOL:
+            out.append(k)
+    return out
+
+
+def feature_lines(face: FaceRig) -> tuple[list[int], list[int]]:
+    """Design rows and columns kept exactly by every refinement: the crease rows, and the rows
+    (columns) an actuator's params name (``*_row`` / ``*_col`` ints, e.g. an eyelid's margin rows)."""
+    rows = set(face.lattice.creases)
+    cols: set[int] = set()
+    for mu in face.muscles.values():
+        for key, v in mu.params.items():
+            if isinstance(v, int) and not isinstance(v, bool):
+                if key == "row" or key.endswith("_row"):
+                    rows.add(v)
+                elif key == "col" or key.endswith("_col"):
+                    cols.add(v)
+    return sorted(rows), sorted(cols)
 
 
 def _guard(points: int) -> None:
@@ -237,18 +274,22 @@ def nearest_index(params: np.ndarray, value: float) -> int:
     return int(np.flatnonzero(d <= d.min() + TOL)[0])
 
 
-def map_range(params: np.ndarray, first: float, last: float) -> tuple[int, int]:
-    """New ``(first, last)`` of a design block range: every index with param in ``[first, last]``;
-    if none (a one-row block whose row was cut), the nearest indices on both sides."""
+def owned(params: np.ndarray, first: float, last: float) -> np.ndarray:
+    """Mask of the new indices that design indices ``first..last`` stand for: design index k owns the
+    parametric interval [k - 1/2, k + 1/2) (a partition of the lattice, so adjacent blocks stay
+    adjacent and blocks that share a design row share the new rows around it)."""
     params = np.asarray(params)
-    idx = np.flatnonzero((params >= first - TOL) & (params <= last + TOL))
-    if len(idx):
-        return int(idx[0]), int(idx[-1])
-    below = np.flatnonzero(params < first)
-    above = np.flatnonzero(params > last)
-    lo = int(below[-1]) if len(below) else int(above[0])
-    hi = int(above[0]) if len(above) else int(below[-1])
-    return lo, hi
+    return (params >= first - 0.5) & (params < last + 0.5)
+
+
+def map_range(params: np.ndarray, first: float, last: float) -> tuple[int, int]:
+    """New ``(first, last)`` of a design block range ``[first, last]``: every new index whose param
+    lies in ``[first - 1/2, last + 1/2)`` (see :func:`owned`); never empty."""
+    idx = np.flatnonzero(owned(params, first, last))
+    if not len(idx):  # only for a range outside the lattice; the checks report it
+        k = nearest_index(params, first)
+        return k, max(k, nearest_index(params, last))
+    return int(idx[0]), int(idx[-1])
 
 
 def map_falloff(params: np.ndarray, edge: int, new_edge: int, fade: int, inward: int) -> int:
@@ -257,6 +298,38 @@ def map_falloff(params: np.ndarray, edge: int, new_edge: int, fade: int, inward:
     if fade <= 0:
         return 0
     return max(1, abs(nearest_index(params, edge + inward * fade) - new_edge))
+
+
+def _resample(weights: list, first: int, new_first: int, new_last: int, params: np.ndarray) -> list[float]:
+    """A per-row (per-column) list of a block, listed from its first design row, resampled at the new
+    block rows' parametric coordinates (linear in between; 0 past the list's end, as actuators read it)."""
+    w = np.asarray([float(x) for x in weights] + [0.0])
+    x = params[new_first : new_last + 1] - first
+    return [float(v) for v in np.interp(x, np.arange(len(w)), w, left=float(w[0]), right=0.0)]
+
+
+def remap_params(params: dict, old_block, new_block: dict, rp: np.ndarray, cp: np.ndarray) -> dict:
+    """Remap the lattice indices inside an actuator's ``params`` by the naming convention:
+
+    * an int under a key ``row`` or ending in ``_row`` is a design row -> the nearest new row;
+      ``col`` / ``*_col`` likewise for columns (``margin_row``, ``opposite_row`` of the eyelid kind);
+    * a list under ``row_weights`` (``col_weights``) holds one value per block row (column) from the
+      block's first one -> resampled at the new block rows' parametric coordinates.
+
+    Anything else is copied. (Actuator kinds with other index-valued params need their own rule.)
+    """
+    out = dict(params)
+    for key, v in params.items():
+        is_int = isinstance(v, int) and not isinstance(v, bool)
+        if is_int and (key == "row" or key.endswith("_row")):
+            out[key] = nearest_index(rp, v)
+        elif is_int and (key == "col" or key.endswith("_col")):
+            out[key] = nearest_index(cp, v)
+        elif key == "row_weights" and isinstance(v, (list, tuple)):
+            out[key] = _resample(list(v), old_block.rows[0], *new_block["rows"], rp)
+        elif key == "col_weights" and isinstance(v, (list, tuple)):
+            out[key] = _resample(list(v), old_block.cols[0], *new_block["cols"], cp)
+    return out
 
 
 @contextmanager
@@ -297,7 +370,10 @@ class Refinement:
 
 
 def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool = True) -> Refinement:
-    """Refine ``face`` by ``steps`` (default: ``face.subdivision``) and remap everything indexed by it.
+    """Refine ``face`` by ``steps`` and remap everything indexed by it.
+
+    ``steps=None`` applies ``face.subdivision``; explicit ``steps`` are applied *instead* of the face's
+    own (pass ``[*face.subdivision, *more]`` to do both). The result has ``subdivision = []``.
 
     ``validate=False`` skips pydantic's per-point validation of the new lattice (for very large
     lattices, where it dominates); the geometry is the same.
@@ -305,7 +381,8 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
     steps = list(face.subdivision if steps is None else steps)
     lat = face.lattice
     half0 = np.asarray(lat.rows, dtype=np.float64)
-    half, rp, cp = subdivide_lattice(half0, steps, creases=lat.creases)
+    keep_rows, keep_cols = feature_lines(face)
+    half, rp, cp = subdivide_lattice(half0, steps, creases=keep_rows, break_cols=keep_cols)
 
     def block(b) -> dict:
         return {"rows": list(map_range(rp, *b.rows)), "cols": list(map_range(cp, *b.cols))}
@@ -317,7 +394,9 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
     muscles = {}
     for name, mu in face.muscles.items():
         d = mu.model_dump(exclude_unset=True)
-        d["block"] = block(mu.block)
+        d["block"] = nb = block(mu.block)
+        if mu.params:
+            d["params"] = remap_params(mu.params, mu.block, nb, rp, cp)
         muscles[name] = d
     jaw = None
     if face.jaw is not None:

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import FacsError
+from .hookspecs import hookimpl
 from .models.face import FaceRig, SubdivisionStep
 
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
@@ -40,7 +41,7 @@ def add_subdivide_command(subparsers) -> Any:
     p.add_argument("-o", "--out", type=Path, required=True, metavar="OUT.yaml", help="face file to write")
     p.add_argument("--name", help="face name of the refined face (default: the output file's stem)")
     p.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
-    p.set_defaults(handler=run_subdivide)
+    p.set_defaults(run=run_subdivide)
     return p
 
 
@@ -206,3 +207,8 @@ def write_face_yaml(face: FaceRig, path: str | Path, header: list[str] | tuple[s
             pass
         raise
     return path
+
+
+@hookimpl
+def register_commands(subparsers):
+    add_subdivide_command(subparsers)
