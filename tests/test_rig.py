@@ -176,8 +176,7 @@ def test_jaw_edge_ramp():
 
 
 def test_face_file_subdivision_is_applied_at_compile(tiny_face):
-    refined = tiny_face.model_copy(update={"subdivision": [{"rows": (1, 6), "levels": 1}]})
-    refined = type(tiny_face).model_validate(refined.model_dump())
+    refined = type(tiny_face).model_validate({**tiny_face.model_dump(), "subdivision": [{"rows": [1, 6], "levels": 1}]})
     coarse_rig, fine_rig = Rig(tiny_face, AUS, KINDS), Rig(refined, AUS, KINDS)
     assert fine_rig.face.lattice.shape[0] > coarse_rig.face.lattice.shape[0]
     assert fine_rig.face.subdivision == []
