@@ -1,7 +1,7 @@
 schema_version: 1
 au: 26
 name: Jaw Drop
-description: "The mandible is lowered by relaxation; the lips part."
+description: "The mandible is lowered by relaxation (masseter, temporalis, internal pterygoid relaxed); the lips part."
 muscles: {}
-rotations:
-  jaw: 14.0   # degrees at full intensity
+rotations:                # degrees at full intensity
+  jaw: 14.0

@@ -1,5 +1,6 @@
 #!/usr/bin/env python
-"""Numerical checks of the default face and the AU library (a design aid, not a test).
+"""Numerical checks of the default face and the AU library (a design aid, not a test; the paper's linear
+muscles only - the sphincter and eyelid kinds are checked by tests/test_facs_inventory.py).
 
 Validates default.yaml against the FaceRig model, then at rest and at every AU's full intensity:
 zero-area triangles, self-intersections of the mirrored skin (edge-triangle tests), skin inside an
@@ -108,9 +109,14 @@ class Rig:
         return self.topo.block_vertices(tuple(blk.rows), tuple(blk.cols), side)
 
     def muscle_disp(self, name, c, P):
-        """Eq. 4 for a muscle at stretch c, on both sides for a bilateral muscle."""
+        """Eq. 4 for a muscle at stretch c, on both sides for a bilateral muscle.
+
+        Only the paper's linear kind is applied here; the plugin kinds (sphincter, eyelid) are
+        checked through the engine by tests/test_facs_inventory.py."""
         mu = self.face.muscles[name]
         D = np.zeros_like(P)
+        if mu.kind != "linear":
+            return D
         bone = np.array([f.bone for f in mu.fibres], float)
         skin = np.array([f.skin for f in mu.fibres], float)
         sides = [("L", 1.0), ("R", -1.0)]
@@ -255,7 +261,8 @@ def main() -> int:
               "10+15+27": {10: 1, 15: 1, 27: 1}, "12+27": {12: 1, 27: 1}}
     for p in sorted((HERE.parent / "expressions").glob("*.yaml")):
         e = yaml.load(p)
-        combos[e["expression"]] = {int(str(k).replace("AU", "")): v for k, v in (e.get("aus") or {}).items()}
+        # (a design aid: one-sided AUs such as R12 are applied to both sides here)
+        combos[e["expression"]] = {int(str(k).lstrip("AULR")): v for k, v in (e.get("aus") or {}).items()}
     letters = {"A": 0.2, "B": 0.4, "C": 0.6, "D": 0.8, "E": 1.0}
     for label, mix in combos.items():
         mus, jaw = {}, 0.0

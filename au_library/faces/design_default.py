@@ -255,8 +255,10 @@ def row_heights(thetas: np.ndarray) -> np.ndarray:
 EYE_SHELL = [
     ("lid_sulcus", 70.0, 0.62), ("lid_upper", 52.0, 0.36), ("lid_pretarsal", "mu+13", 0.17),
     ("lid_margin_upper", "mu", 0.07),
-    ("socket_u1", 56.0, 0.16), ("socket_u2", 112.0, 0.34), ("socket_back", 180.0, 0.47),
-    ("socket_l2", -115.0, 0.34), ("socket_l1", -58.0, 0.16),
+    # the socket rows lie well off the globe (they are hidden), so a closing lid that turns them
+    # about the eye centre keeps every chord between them outside the eyeball
+    ("socket_u1", 56.0, 0.16), ("socket_u2", 112.0, 0.45), ("socket_back", 180.0, 0.7),
+    ("socket_l2", -115.0, 0.45), ("socket_l1", -58.0, 0.16),
     ("lid_margin_lower", "ml", 0.07), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
 ]
 
@@ -391,6 +393,7 @@ def landmarks(P: np.ndarray, thetas: np.ndarray) -> dict[str, tuple[int, int]]:
         "mouth_corner": (ROW["lip_margin_upper"], COL["mouth_corner"]),
         "cheek": (ROW["malar"], 12),
         "nasolabial": (ROW["subnasale"], 8),
+        "upper_lip_lateral": (ROW["upper_lip_border"], 5),
         "chin": (ROW["chin"], 0),
         "menton": (ROW["menton"], 0),
         "jaw_angle": (_nearest_row(P, j_gonion, -8.8), j_gonion),
@@ -479,7 +482,7 @@ def muscles(P: np.ndarray) -> dict:
     crow = at("lid_cheek", 15)
     mus["orbicularis_oculi_orbital"] = {
         "fibres": [fib(cheek + (-0.6, 2.3, 0.35), cheek), fib(crow + (-0.8, 1.4, 0.4), crow)],
-        "max_stretch": 0.2, "radius": 1.9, "block": block("lid_cheek", "nose_tip", 6, 17)}
+        "max_stretch": 0.2, "radius": 1.9, "block": block("malar", "nose_tip", 6, 17)}
     # AU10: levator labii superioris from the infraorbital margin down to the upper lip; its
     # alaeque nasi slip from the frontal process of the maxilla to the nose wing.
     mus["levator_labii_superioris"] = {
@@ -496,6 +499,97 @@ def muscles(P: np.ndarray) -> dict:
     mus["depressor_anguli_oris"] = {
         "fibres": [fib(dao, corner)],
         "max_stretch": 0.2, "radius": 2.0, "block": block("upper_lip_border", "chin", 2, 14)}
+    # ---- the rest of the FACS inventory ------------------------------------------------------
+    # Eyelids (AU5, 7, 41-46, 63/64): the lids turn about the eyeball centre (plugins/eyelid.py),
+    # so the lid slides over the globe instead of cutting into it. Row weights run from the block's
+    # first row: the tarsal plate, the margin and the conjunctiva behind it turn rigidly (1.0), the
+    # lid skin toward the brow / cheek and the socket behind the globe follow less.
+    lid_cols = [COL["inner_canthus"], COL["outer_canthus"]]
+    upper = block("brow_low", "socket_back", *lid_cols)            # rows 11..18
+    lower = block("socket_back", "malar", *lid_cols)               # rows 18..24
+    centre = EYE_C
+    eye_fibre = [fib(centre, at("lid_margin_upper", COL["pupil"]))]   # documents the axis: eye centre -> lid
+    eye_fibre_lo = [fib(centre, at("lid_margin_lower", COL["pupil"]))]
+    lid_common = {"margin": "upper_lid_centre", "opposite": "lower_lid_centre", "gap": 0.03}
+    # AU5 (c < 0: raises the upper lid by angle_deg); AU41 (c > 0: relaxation, the lid droops).
+    mus["levator_palpebrae"] = {
+        "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.6, "radius": 1.3, "block": upper,
+        "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 14.0,
+                   "row_weights": [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}}
+    # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid).
+    mus["orbicularis_oculi_palpebral_lower"] = {
+        "kind": "eyelid", "fibres": eye_fibre_lo, "max_stretch": 0.0, "radius": 1.3, "block": lower,
+        "params": {"lid": "lower", "margin": "lower_lid_centre", "opposite": "upper_lid_centre",
+                   "gap": 0.03, "mode": "aperture", "fraction": 0.5,
+                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.85, 0.6, 0.25]}}
+    # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
+    mus["orbicularis_oculi_palpebral"] = {
+        "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
+        "params": {"lid": "upper", **lid_common, "mode": "aperture", "fraction": 1.0,
+                   "row_weights": [0.08, 0.3, 0.62, 1.0, 1.0, 1.0, 0.85, 0.5]}}
+    # AU9: levator labii superioris alaeque nasi, from the frontal process of the maxilla beside the
+    # nasal root down to the nose wing and the upper lip beside it; nasalis bulges the side of the
+    # nose (the paper's extension, c > 0) for the wrinkles over the dorsum.
+    wing = at("infratip", COL["nose_wing"])
+    mus["levator_labii_alaeque_nasi"] = {
+        "fibres": [fib(_inward(at("lid_upper", 2), 0.5), wing),
+                   fib(_inward(at("lid_margin_upper", 3), 0.5), at("upper_lip", 3))],
+        "max_stretch": 0.2, "radius": 1.7, "block": block("lid_cheek", "upper_lip_border", 0, 8)}
+    mus["nasalis"] = {
+        "fibres": [fib(_inward(at("malar", k), 0.5), at("malar", k)) for k in (1, 3)],
+        "max_stretch": 0.8, "radius": 1.0, "block": block("lid_margin_lower", "nose_low", 0, 5)}
+    # AU11: zygomaticus minor, from the zygomatic bone under the orbit to the upper lip above the
+    # corner: lifts the lateral upper lip, deepens the nasolabial furrow.
+    mus["zygomaticus_minor"] = {
+        "fibres": [fib(_inward(at("malar", 11), 0.5), at("upper_lip_border", 5))],
+        "max_stretch": 0.2, "radius": 1.6, "block": block("cheek", "upper_vermilion", 1, 12)}
+    # AU13: levator anguli oris (caninus), from the canine fossa almost straight down to the corner.
+    mus["levator_anguli_oris"] = {
+        "fibres": [fib(_inward(at("nose_tip", 7), 0.6), corner)],
+        "max_stretch": 0.2, "radius": 1.6, "block": block("nose_low", "mentolabial", 2, 12)}
+    # AU14: buccinator, from the alveolar processes at the molars forward to the modiolus: pulls
+    # the corner back into the cheek (the dimple).
+    mus["buccinator"] = {
+        "fibres": [fib(corner + (1.1, 0.0, -1.9), corner)],
+        "max_stretch": 0.2, "radius": 1.3, "block": block("upper_lip", "mentolabial", 3, 14)}
+    # AU16: depressor labii inferioris, from the oblique line of the mandible up to the lower lip.
+    mus["depressor_labii_inferioris"] = {
+        "fibres": [fib(_inward(at("chin_low", 3), 0.5), at("lower_vermilion", 1))],
+        "max_stretch": 0.2, "radius": 2.0, "block": block("mouth_l1", "chin", 0, 8)}
+    # AU17: mentalis. Its fibres run from the incisive fossa down into the chin's skin; contracted,
+    # the chin's soft tissue rises and pushes the lower lip up. Modelled with the paper's bulging
+    # (c > 0 extends from a bone point below the chin): the chin boss swells up and out and the
+    # lips are pushed up; the second fibre ends at the lip contact, so both margins rise together
+    # (the upper one a little more) and the lips never pass through each other, even with AU24.
+    mus["mentalis"] = {
+        "fibres": [fib(_inward(at("menton", 1), 0.6), at("chin", 1)),
+                   fib(_inward(at("chin", 0), 0.6), at("lip_margin_upper", 0))],
+        "max_stretch": 0.6, "radius": 1.6, "block": block("upper_lip", "menton", 0, 6)}
+    # AU20: risorius, from the fascia over the masseter, horizontally to the corner; platysma from
+    # the neck to the corner and the lower lip (down and out).
+    mus["risorius"] = {
+        "fibres": [fib(corner + (3.2, 0.05, -1.4), corner)],
+        "max_stretch": 0.2, "radius": 2.0, "block": block("upper_lip", "chin", 1, 16)}
+    mus["platysma"] = {
+        "fibres": [fib(_inward(at("submental_1", 8), 0.4), corner)],
+        "max_stretch": 0.2, "radius": 2.0, "block": block("upper_vermilion", "menton", 1, 16)}
+    # AU18/22/23/24/28: orbicularis oris as Waters' elliptical sphincter (plugins/sphincter.py),
+    # centred on the lip contact at the midline. The main ring tightens toward the lip line and
+    # narrows the mouth (c < 0; c > 0 relaxes it: lips part, AU25); the marginal part on the red of
+    # the lips rolls them in and back (c < 0, AU28) or everts and pushes them out (c > 0, AU22);
+    # the incisivii draw the corners toward the midline and push the lips forward (AU18 pucker).
+    stomion = (0.0, Y_STOMION, float(at("lip_margin_upper", 0)[2]))
+    ring_fibre = [fib((0.0, Y_STOMION, stomion[2] - 0.8), stomion)]
+    lips = block("subnasale", "mentolabial", 0, 13)
+    mus["orbicularis_oris"] = {
+        "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.6, "radius": 3.3,
+        "block": lips, "params": {"semi_axes": [3.8, 1.9, 2.5], "gain": [0.28, 0.55, 0.0], "push": [0.0, 0.0, -0.05]}}
+    mus["orbicularis_oris_marginalis"] = {
+        "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 1.0, "radius": 3.0,
+        "block": lips, "params": {"semi_axes": [3.1, 1.25, 1.4], "gain": [0.08, 0.6, 0.0], "push": [0.0, 0.0, -0.38]}}
+    mus["incisivii"] = {
+        "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
+        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.6, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
     for v in mus.values():
         v.setdefault("side", "bilateral")
     return mus
@@ -568,6 +662,8 @@ def face_yaml() -> str:
     lines.append("muscles:")
     for name, mu in muscles(P).items():
         lines.append(f"  {name}:")
+        if mu.get("kind", "linear") != "linear":
+            lines.append(f"    kind: {mu['kind']}")
         lines.append(f"    side: {mu['side']}")
         lines.append("    fibres:")
         for f in mu["fibres"]:
@@ -577,6 +673,8 @@ def face_yaml() -> str:
         b = mu["block"]
         lines.append(f"    block: {{rows: {_fmt(b['rows'])}, cols: {_fmt(b['cols'])}}}   "
                      f"# rows {ROWS[b['rows'][0]][0]}..{ROWS[b['rows'][1]][0]}")
+        if mu.get("params"):
+            lines.append(f"    params: {_fmt(mu['params'])}")
     return "\n".join(lines) + "\n"
 
 

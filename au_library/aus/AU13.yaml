@@ -1,0 +1,6 @@
+schema_version: 1
+au: 13
+name: Sharp Lip Puller
+description: "Levator anguli oris (caninus): pulls the mouth corners sharply up, more steeply than AU12 (FACS 2002 name; earlier 'Cheek Puffer')."
+muscles:
+  levator_anguli_oris: -0.14

@@ -1,0 +1,6 @@
+schema_version: 1
+au: 14
+name: Dimpler
+description: "Buccinator: tightens the mouth corners and pulls them back into the cheek; a dimple forms beside the corner."
+muscles:
+  buccinator: -0.25

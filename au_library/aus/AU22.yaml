@@ -1,0 +1,7 @@
+schema_version: 1
+au: 22
+name: Lip Funneler
+description: "Orbicularis oris: the lips funnel outward, everted and pushed forward, the corners drawn in (marginal part extended, c > 0, with the incisivii)."
+muscles:
+  orbicularis_oris_marginalis: 1.0
+  incisivii: -0.7
