@@ -564,9 +564,12 @@ class SceneRenderer:
         if max(W, H) > limit:
             raise FacsError(f"render size {W}x{H} (with supersample {self.supersample}) exceeds the GL limit {limit}")
         self.render_size = (W, H)
-        self.tex_linear = ctx.texture((W, H), 4, dtype="f2")
+        # The scene is lit in linear light and stored sRGB-encoded (8 bits, no banding): with
+        # GL_FRAMEBUFFER_SRGB on, writes and the MSAA resolve encode, and sampling decodes. Half-float
+        # targets cost llvmpipe about 1.6x the draw time with 4x MSAA.
+        self.tex_linear = ctx.texture((W, H), 4, internal_format=_GL_SRGB8_ALPHA8)
         if self.samples:
-            self.rb_msaa = ctx.renderbuffer((W, H), 4, samples=self.samples, dtype="f2")
+            self.rb_msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=_GL_SRGB8_ALPHA8)
             self.rb_msaa_depth = ctx.depth_renderbuffer((W, H), samples=self.samples)
             self.fbo_scene = ctx.framebuffer([self.rb_msaa], self.rb_msaa_depth)
             self.fbo_linear = ctx.framebuffer([self.tex_linear])
@@ -655,6 +658,7 @@ class SceneRenderer:
         bg = srgb_to_linear(self.background)
         fbo = self.fbo_scene
         fbo.use()
+        ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
         fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
@@ -692,6 +696,7 @@ class SceneRenderer:
         ctx.disable(ctx.DEPTH_TEST)
         if self.samples:
             ctx.copy_framebuffer(self.fbo_linear, self.fbo_scene)
+        ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
         self.timings.draw += time.perf_counter() - t0
 
     def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:

@@ -193,8 +193,12 @@ def write_face_yaml(face: FaceRig, path: str | Path, header: list[str] | tuple[s
     path = Path(path)
     text = face_yaml(face, header)
     folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise FacsError(f"{path}: folder {folder} does not exist")
+    if folder.exists() and not folder.is_dir():
+        raise FacsError(f"{path}: {folder} is not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise FacsError(f"{path}: cannot create folder {folder}: {exc.strerror}") from None
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
