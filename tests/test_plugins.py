@@ -141,5 +141,10 @@ def test_actuator_kind_plugin(tiny_face):
     )
     rig = Rig(face, {1: ActionUnit(au=1, name="Puff", muscles={"cheek_puller": 0.5})}, p.actuator_kinds())
     v = rig.pose("L1").vertices
-    moved = np.flatnonzero(np.linalg.norm(v - rig.rest, axis=1) > 0)
-    assert len(moved) and np.allclose((v - rig.rest)[moved], [0, 0, 0.5])
+    d = v - rig.rest
+    side = rig.mesh.skin.side
+    moved = np.flatnonzero(np.linalg.norm(d[: rig.mesh.n_skin], axis=1) > 0)
+    assert len(moved) and set(side[moved].tolist()) == {0, 1}
+    # Block points on the left half move by c; the shared midline points by c/2 (each half owns half).
+    assert np.allclose(d[moved[side[moved] == 1]], [0, 0, 0.5])
+    assert np.allclose(d[moved[side[moved] == 0]], [0, 0, 0.25])

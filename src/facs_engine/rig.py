@@ -83,8 +83,11 @@ class Rig:
             params = kind.parse_params(mu.params)
             bone = np.array([f.bone for f in mu.fibres], dtype=np.float64)
             skin = np.array([f.skin for f in mu.fibres], dtype=np.float64)
-            # A midline muscle is split at x = 0 into two halves that share the midline points at half
-            # strength each: AU4 moves all of it, L4 only its left half (and the midline at half).
+            # Every muscle acts as a .L and a .R actuator on its own half; the midline points are shared,
+            # so each side moves them at half strength. Otherwise a bilateral muscle whose block reaches
+            # column 0 would move the midline twice as far as its neighbours (a ridge at x = 0). A
+            # midline muscle (fibres on x = 0) is the same thing with identical halves: AU4 moves all
+            # of it, L4 only its left half and the midline at half strength.
             sides = [("L", f"{mname}.L", bone, skin), ("R", f"{mname}.R", bone * _MIRROR, skin * _MIRROR)]
             for side, aname, b, s in sides:
                 verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
@@ -101,8 +104,7 @@ class Rig:
                 elif isinstance(form, FieldForm):
                     fld = np.asarray(form.field, dtype=np.float64)
                 if isinstance(form, (FibreForm, FieldForm)):
-                    if mu.side == "midline":
-                        fld = fld * np.where(topo.side[verts] == 0, 0.5, 1.0)[:, None]
+                    fld = fld * np.where(topo.side[verts] == 0, 0.5, 1.0)[:, None]
                     nz = np.flatnonzero(np.any(fld != 0.0, axis=1))
                     r3 = (verts[nz, None].astype(np.int64) * 3 + np.arange(3)[None, :]).ravel()
                     f_rows.append(r3)
