@@ -94,10 +94,6 @@ def test_the_inventory_is_complete(lib, rig):
 
 @pytest.mark.parametrize("n", INVENTORY)
 def test_every_modelled_au_moves_something_at_E_and_trace_is_small(rig, n):
-    if n in (57, 58):  # head forward / back: translations the engine has no channel for (see the AU files)
-        assert "NOT MODELLED" in rig.action_units[n].description
-        assert np.abs(pose(rig, f"AU{n}") - rig.rest).max() == 0.0
-        return
     e = np.abs(pose(rig, f"AU{n}E") - rig.rest).max()
     a = np.abs(pose(rig, f"AU{n}A") - rig.rest).max()
     assert e > 0.1 and a < 0.45 * e
@@ -260,6 +256,16 @@ def test_au51_au52_turn_the_head(rig, H):
 def test_au53_au54_au55_au56_move_the_head(rig, H):
     assert move(rig, "AU53", "nose_tip")[1] > 0.05 * H and move(rig, "AU54", "nose_tip")[1] < -0.05 * H
     assert move(rig, "AU55", "inner_brow.L")[0] > 0.05 * H and move(rig, "AU56", "inner_brow.L")[0] < -0.05 * H
+
+
+def test_au57_au58_move_the_head_forward_and_back_with_the_neck_bending(rig, H):
+    for aus, sign in (("AU57", 1), ("AU58", -1)):
+        v = pose(rig, aus)
+        d = move(rig, aus, "nose_tip")
+        assert sign * d[2] > 0.08 * H and abs(d[1]) < 0.01 * H  # along z, not a nod
+        assert np.allclose(v[rig.mesh.skin.crown], rig.rest[rig.mesh.skin.crown] + [0, 0, sign * 2.5], atol=1e-4)
+        bottom = rig.mesh.skin.row[: rig.mesh.n_skin] == rig.face.lattice.shape[0] - 1
+        assert np.abs(v[: rig.mesh.n_skin][bottom] - rig.rest[: rig.mesh.n_skin][bottom]).max() < 1e-6
 
 
 def _pupil(rig, v, side="L"):

@@ -1,5 +1,7 @@
 schema_version: 1
 au: 57
 name: Head Forward
-description: "NOT MODELLED: FACS AU57 is a forward translation of the head (the neck juts forward), and the engine has rotation channels only; a pitch about the neck pivot would be a different movement (AU54). Posing AU57 leaves the face unchanged."
+description: "The head juts forward (a translation along the face's +z, not a pitch: that is AU54), 2.5 cm at E; the neck bends to follow, its lowest row stays."
 muscles: {}
+translations:             # cm at full intensity
+  head_forward: 2.5

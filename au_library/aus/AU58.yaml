@@ -1,5 +1,7 @@
 schema_version: 1
 au: 58
 name: Head Back
-description: "NOT MODELLED: FACS AU58 is a backward translation of the head (the chin pulled in), and the engine has rotation channels only; a pitch would be AU53. Posing AU58 leaves the face unchanged."
+description: "The head pulls back (a translation along the face's -z, the chin drawn in; a pitch would be AU53), 2.5 cm at E; the neck bends to follow, its lowest row stays."
 muscles: {}
+translations:             # cm at full intensity
+  head_forward: -2.5

@@ -36,7 +36,7 @@ class Frame:
     intensities : AU intensities of this frame, e.g. {"AU6": 0.8, "L12": 0.5} (0..1);
     coefficients : (K,) float32 clamped stretch factors c, in ``SequenceInfo.actuators`` order;
     clamped : names of actuators whose summed c was clamped this frame;
-    rotations : the rotation channels in degrees (jaw, eyes_yaw, ...), after clamping.
+    rotations : the motion channels after clamping: degrees (jaw, eyes_yaw, ...), head_forward in cm.
     """
 
     index: int

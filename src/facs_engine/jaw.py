@@ -12,6 +12,7 @@ import numpy as np
 
 from .lattice import LEFT, RIGHT, SkinTopology
 from .models.face import Jaw
+from .transforms import rotate_weighted
 
 
 def edge_ramp(index: np.ndarray, first: int, last: int, fade_first: int, fade_last: int) -> np.ndarray:
@@ -63,12 +64,8 @@ class JawRig:
 
     def rotate(self, points: np.ndarray, angle_deg: float, weights: np.ndarray | None = None) -> np.ndarray:
         """(N, 3) points rotated about the jaw axis by ``angle_deg * weights`` each (Rodrigues, per point)."""
-        theta = np.radians(angle_deg) * (1.0 if weights is None else weights[:, None])
-        k = self.axis
-        v = points - self.pivot
-        cos, sin = np.cos(theta), np.sin(theta)
-        kv = v @ k
-        rotated = v * cos + np.cross(k, v) * sin + np.outer(kv, k) * (1.0 - cos)
+        w = np.ones(len(points)) if weights is None else weights
+        rotated = rotate_weighted(points - self.pivot, self.axis, np.radians(angle_deg) * w)
         return (rotated + self.pivot).astype(points.dtype, copy=False)
 
     def apply(self, skin: np.ndarray, angle_deg: float) -> None:

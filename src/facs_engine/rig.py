@@ -18,10 +18,10 @@ from .intensity import AURef, parse_au_list
 from .jaw import JawRig
 from .lattice import LEFT, RIGHT
 from .operator import DisplacementOperator
-from .models.action_unit import ROTATION_CHANNELS, ActionUnit
+from .models.action_unit import CHANNELS, ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
 from .suggest import did_you_mean
-from .transforms import axis_angle_matrix
+from .transforms import axis_angle_matrix, rotate_weighted, rotation_axis_angle
 
 _MIRROR = np.array([-1.0, 1.0, 1.0])
 
@@ -31,7 +31,7 @@ class Pose:
     """A posed head.
 
     vertices : (V, 3) float32 positions, cm; coefficients : (K,) float32 clamped stretch factors;
-    clamped : names of actuators whose summed c left [-1, d]; rotations : channel -> degrees.
+    clamped : names of actuators whose summed c left [-1, d]; rotations : channel -> degrees (head_forward: cm).
     """
 
     vertices: np.ndarray
@@ -126,6 +126,7 @@ class Rig:
             )
         )
         self.jaw = JawRig.compile(face.jaw, topo) if face.jaw is not None else None
+        self._neck_weights = neck_weights(self.mesh, face)
         self._compile_aus(aus)
         self._parts_by_attach = {}
         for p in self.mesh.parts:
@@ -140,7 +141,7 @@ class Rig:
         # c = left_table @ u_left + right_table @ u_right: .L actuators follow the left side, .R the right.
         self._left = np.zeros((K, A), dtype=np.float64)
         self._right = np.zeros((K, A), dtype=np.float64)
-        self._rot = np.zeros((A, len(ROTATION_CHANNELS)), dtype=np.float64)
+        self._rot = np.zeros((A, len(CHANNELS)), dtype=np.float64)
         #: AU number -> muscles it drives that this face lacks; such an AU cannot be posed on this face.
         self.unavailable: dict[int, list[str]] = {}
         for a, n in enumerate(self.au_numbers):
@@ -151,7 +152,9 @@ class Rig:
                     continue
                 for k, side in self._base_index[mname]:
                     (self._left if side == "L" else self._right)[k, a] += w
-            self._rot[a] = [getattr(au.rotations, ch) for ch in ROTATION_CHANNELS]
+            self._rot[a] = [
+                getattr(au.rotations, ch) if ch in ROTATION_CHANNELS else getattr(au.translations, ch) for ch in CHANNELS
+            ]
 
     def check_aus(self, refs) -> None:
         """Raise FacsError for an AU this rig cannot pose (unknown, or driving muscles the face lacks)."""
@@ -183,9 +186,10 @@ class Rig:
         return self._left @ left + self._right @ right
 
     def rotations(self, left: np.ndarray, right: np.ndarray) -> dict[str, float]:
-        """Rotation channels in degrees (rotations are midline: the mean of both sides' intensities)."""
+        """Motion channels: rotations in degrees, ``head_forward`` in cm (no side: the mean of both
+        sides' intensities)."""
         values = ((left + right) / 2) @ self._rot
-        return {ch: float(v) for ch, v in zip(ROTATION_CHANNELS, values)}
+        return {ch: float(v) for ch, v in zip(CHANNELS, values)}
 
     def clamp(self, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Clamped (K,) float32 coefficients and a (K,) bool mask of the ones that were out of [-1, d]."""
@@ -220,14 +224,21 @@ class Rig:
                 s, e = p.vertices
                 out[s:e] = ((out[s:e] - p.pivot) @ R.T + p.pivot).astype(np.float32)
         hy, hp, hr = rot.get("head_yaw", 0.0), rot.get("head_pitch", 0.0), rot.get("head_roll", 0.0)
-        if (hy or hp or hr) and self.face.neck is not None:
+        forward = rot.get("head_forward", 0.0)
+        if (hy or hp or hr or forward) and self.face.neck is not None:
             R = (
                 axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(hy))
                 @ axis_angle_matrix(np.array([1.0, 0, 0]), -np.radians(hp))
                 @ axis_angle_matrix(np.array([0, 0, 1.0]), -np.radians(hr))
             )
+            axis, angle = rotation_axis_angle(R)
             pivot = np.asarray(self.face.neck.pivot)
-            out[:] = ((out - pivot) @ R.T + pivot).astype(np.float32)
+            w = self._neck_weights
+            # Above the neck pivot the head moves rigidly; below it the neck bends, turning each point
+            # by its share of the angle, so the lattice's last row (the neck's cut) stays in place.
+            moved = rotate_weighted(out.astype(np.float64) - pivot, axis, angle * w) + pivot
+            moved += w[:, None] * (R @ np.array([0.0, 0.0, forward]))
+            out[:] = moved.astype(np.float32)
         return out
 
     def solve(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:
@@ -264,3 +275,17 @@ class Rig:
             raise FacsError(f"unknown landmark {name!r}" + did_you_mean(base, self.face.landmarks))
         lm = self.face.landmarks[base]
         return vertices[self.mesh.skin.index(lm.row, lm.col, side or LEFT)]
+
+
+def neck_weights(mesh: FaceMesh, face: FaceRig) -> np.ndarray:
+    """(V,) share of a head motion each vertex takes: 1 at and above the neck pivot, falling smoothly
+    to 0 at the lowest skin row; eyes and teeth move with the head."""
+    w = np.ones(len(mesh.rest))
+    if face.neck is None:
+        return w
+    y = mesh.rest[: mesh.n_skin, 1]
+    top, bottom = face.neck.pivot[1], float(y.min())
+    if top > bottom:
+        t = np.clip((y - bottom) / (top - bottom), 0.0, 1.0)
+        w[: mesh.n_skin] = t * t * (3.0 - 2.0 * t)
+    return w

@@ -39,3 +39,24 @@ def place(points: np.ndarray, t: Transform, mirror: bool = False) -> np.ndarray:
 def rotate_about(points: np.ndarray, pivot: np.ndarray, R: np.ndarray) -> np.ndarray:
     """(N, 3) points rotated by (3, 3) ``R`` about ``pivot``."""
     return (points - pivot) @ R.T + pivot
+
+
+def rotation_axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
+    """(unit axis (3,), angle in radians) of a (3, 3) rotation; the x axis and 0 for the identity."""
+    angle = float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
+    if angle < 1e-12:
+        return np.array([1.0, 0.0, 0.0]), 0.0
+    if np.pi - angle < 1e-6:  # half turn: the axis is the column of R + I with the largest norm
+        M = R + np.eye(3)
+        axis = M[:, np.argmax(np.linalg.norm(M, axis=0))]
+        return axis / np.linalg.norm(axis), angle
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2.0 * np.sin(angle))
+    return axis / np.linalg.norm(axis), angle
+
+
+def rotate_weighted(points: np.ndarray, axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """(N, 3) points (relative to the pivot) each turned by its own angle (N,) radians about a unit axis."""
+    k = np.asarray(axis, dtype=np.float64)
+    theta = np.asarray(angles, dtype=np.float64)[:, None]
+    cos, sin = np.cos(theta), np.sin(theta)
+    return points * cos + np.cross(k, points) * sin + np.outer(points @ k, k) * (1.0 - cos)

@@ -11,6 +11,10 @@ from .face import MuscleName
 
 #: Rotation channels an AU may drive, in degrees at full intensity.
 ROTATION_CHANNELS = ("jaw", "eyes_yaw", "eyes_pitch", "head_yaw", "head_pitch", "head_roll")
+#: Translation channels, in cm at full intensity.
+TRANSLATION_CHANNELS = ("head_forward",)
+#: Every motion channel of a frame, in this order.
+CHANNELS = ROTATION_CHANNELS + TRANSLATION_CHANNELS
 
 
 class Rotations(Strict):
@@ -25,6 +29,13 @@ class Rotations(Strict):
     head_roll: float = 0.0
 
 
+class Translations(Strict):
+    """Translations of a full-intensity AU, cm. head_forward > 0 moves the head along the face's +z
+    (AU57), < 0 back (AU58); the neck bends to follow, its lowest row stays in place."""
+
+    head_forward: float = 0.0
+
+
 class ActionUnit(Strict):
     """One FACS action unit."""
 
@@ -37,3 +48,4 @@ class ActionUnit(Strict):
         description="muscle name -> stretch coefficient c at full intensity (negative contracts, >= -1)",
     )
     rotations: Rotations = Field(default_factory=Rotations)
+    translations: Translations = Field(default_factory=Translations)
