@@ -78,22 +78,28 @@ def test_reference_cycle_is_named(tmp_path, capsys):
     assert len(problems) == 1 and "reference cycle: a -> b -> c -> a" in problems[0]["msg"]
 
 
-def test_face_problems_are_located(tmp_path, capsys):
+def validate_tiny_face(tmp_path, capsys, mutate):
+    """Write the tiny fixture face after ``mutate(d)`` and validate it; returns (exit code, field -> message)."""
     from ruamel.yaml import YAML
 
     from conftest import tiny_face_dict
 
     d = tiny_face_dict()
-    d["lattice"]["rows"][2][0][0] = 0.5
-    d["lattice"]["rows"][3][2][0] = -1.0
-    d["muscles"]["cheek_puller"]["block"]["rows"] = [1, 20]
-    d["muscles"]["cheek_puller"]["kind"] = "linaer"
-    d["lattice"]["rows"][5].pop()
+    mutate(d)
     p = tmp_path / "tiny.yaml"
     with open(p, "w") as fh:
         YAML().dump(d, fh)
     code, problems = run_validate(capsys, p)
-    fields = {q["field"]: q["msg"] for q in problems}
+    return code, {q["field"]: q["msg"] for q in problems}
+
+
+def test_face_problems_are_located(tmp_path, capsys):
+    def mutate(d):
+        d["lattice"]["rows"][2][0][0] = 0.5
+        d["lattice"]["rows"][3][2][0] = -1.0
+        d["lattice"]["rows"][5].pop()
+
+    code, fields = validate_tiny_face(tmp_path, capsys, mutate)
     assert code == 2
     assert "midline" in fields["lattice.rows.2.0.0"]
     assert "x > 0" in fields["lattice.rows.3.2.0"]
@@ -101,19 +107,12 @@ def test_face_problems_are_located(tmp_path, capsys):
 
 
 def test_block_and_kind_problems(tmp_path, capsys):
-    from ruamel.yaml import YAML
+    def mutate(d):
+        d["muscles"]["cheek_puller"]["block"]["rows"] = [1, 20]
+        d["muscles"]["cheek_puller"]["kind"] = "linaer"
+        d["landmarks"]["cheek"]["col"] = 9
 
-    from conftest import tiny_face_dict
-
-    d = tiny_face_dict()
-    d["muscles"]["cheek_puller"]["block"]["rows"] = [1, 20]
-    d["muscles"]["cheek_puller"]["kind"] = "linaer"
-    d["landmarks"]["cheek"]["col"] = 9
-    p = tmp_path / "tiny.yaml"
-    with open(p, "w") as fh:
-        YAML().dump(d, fh)
-    code, problems = run_validate(capsys, p)
-    fields = {q["field"]: q["msg"] for q in problems}
+    code, fields = validate_tiny_face(tmp_path, capsys, mutate)
     assert code == 2
     assert "outside rows 0..7" in fields["muscles.cheek_puller.block.rows.1"]
     assert "did you mean 'linear'" in fields["muscles.cheek_puller.kind"]
