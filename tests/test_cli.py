@@ -117,3 +117,12 @@ def test_subdivide_command_is_registered_through_the_hook(tmp_path, capsys):
     assert "fine " in capsys.readouterr().out
     assert main(["subdivide", "default", "--rows", "30:20", "-o", str(tmp_path / "bad.yaml")]) != 0
     assert not (tmp_path / "bad.yaml").exists()
+
+
+def test_render_a_file_target_keeps_the_given_library(tiny_library, tmp_path):
+    from facs_engine.api import render
+
+    tl = tmp_path / "quick.yaml"
+    tl.write_text("schema_version: 1\ntimeline: quick\nsegments:\n  - {to: grin, over: 0.25}\n")  # grin is in tiny only
+    result = render(str(tl), out=tmp_path / "o", face="tiny", library=tiny_library, progress=False)
+    assert result.frames == 6

@@ -103,8 +103,10 @@ def render(
         if not p.is_file():
             raise FacsError(f"{target}: no such file")
         paths.append(p)
-    if library is None or paths:
+    if library is None:
         library = Library.load(paths, actuator_kinds=plugins.actuator_kinds())
+    elif paths:
+        library = library.with_paths(paths, actuator_kinds=plugins.actuator_kinds())
     if target is not None and target.endswith((".yaml", ".yml")):
         target = _name_in_file(library, Path(target))
     backends = plugins.backends()

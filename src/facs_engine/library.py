@@ -58,6 +58,10 @@ class Library:
     files: list[Path] = field(default_factory=list)
     #: (kind, name) of files that failed validation: references to them are not reported again.
     broken: set[tuple[str, object]] = field(default_factory=set)
+    #: What it was loaded from (so it can be re-loaded with more files): the user's paths, and
+    #: whether the shipped library came first.
+    sources: tuple[Path, ...] = ()
+    shipped: bool = True
 
     # -- loading ---------------------------------------------------------------------------------
     @classmethod
@@ -68,13 +72,12 @@ class Library:
 
         Raises DataError listing every problem of every file, cross-references included.
         """
-        lib = cls()
+        lib = cls(sources=tuple(Path(p) for p in paths), shipped=shipped)
         problems: list[Problem] = []
         roots: list[list[Path]] = []
         if shipped:
             roots.append(_yaml_files(shipped_library_path()))
-        for p in paths:
-            p = Path(p)
+        for p in lib.sources:
             if not p.exists():
                 problems.append(Problem(str(p), 1, 1, "", "no such file or folder"))
                 continue
@@ -208,6 +211,10 @@ class Library:
 
             visit(start)
         return out
+
+    def with_paths(self, paths: Iterable[str | Path], actuator_kinds: dict | None = None) -> "Library":
+        """This library re-loaded with more files or folders after its own (they override)."""
+        return Library.load([*self.sources, *paths], shipped=self.shipped, actuator_kinds=actuator_kinds)
 
     # -- lookups ---------------------------------------------------------------------------------
     def face(self, name: str | None = None) -> FaceRig:
