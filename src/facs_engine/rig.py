@@ -66,9 +66,21 @@ class Rig:
             face = refine_face(face)
         self.face = face
         self.mesh: FaceMesh = build_face_mesh(face)
-        topo = self.mesh.skin
-        rest = self.mesh.rest[: topo.n_vertices]
         self._rest32 = self.mesh.rest.astype(np.float32)
+        self._compile_muscles(actuator_kinds)
+        self.jaw = JawRig.compile(face.jaw, self.mesh.skin) if face.jaw is not None else None
+        self._neck_weights = neck_weights(self.mesh, face)
+        self._compile_aus(aus)
+        self._parts_by_attach = {}
+        for p in self.mesh.parts:
+            self._parts_by_attach.setdefault(p.attach, []).append(p)
+
+    # -- muscles -----------------------------------------------------------------------------------
+    def _compile_muscles(self, actuator_kinds: dict) -> None:
+        """Compile every muscle, on each side, through its actuator kind into the operator or the
+        non-linear list; sets ``actuators``, ``lower``, ``upper`` and ``operator``."""
+        face, topo = self.face, self.mesh.skin
+        rest = self.mesh.rest[: topo.n_vertices]
         names: list[str] = []
         lower: list[float] = []
         upper: list[float] = []
@@ -125,12 +137,6 @@ class Rig:
                 (cat(f_data, np.float32), (cat(f_rows, np.int64), cat(f_cols, np.int64))), shape=(3 * V, len(names))
             )
         )
-        self.jaw = JawRig.compile(face.jaw, topo) if face.jaw is not None else None
-        self._neck_weights = neck_weights(self.mesh, face)
-        self._compile_aus(aus)
-        self._parts_by_attach = {}
-        for p in self.mesh.parts:
-            self._parts_by_attach.setdefault(p.attach, []).append(p)
 
     # -- AU table ----------------------------------------------------------------------------------
     def _compile_aus(self, aus: dict[int, ActionUnit]) -> None:
