@@ -47,6 +47,7 @@ LIGHTINGS = {
 #: Materials: sRGB diffuse colour, specular strength, shininess.
 MATERIALS: dict[str, tuple[tuple[float, float, float], float, float]] = {
     "skin": ((0.86, 0.66, 0.56), 0.06, 14.0),
+    "lips": ((0.74, 0.44, 0.42), 0.10, 24.0),
     "sclera": ((0.93, 0.92, 0.89), 0.45, 60.0),
     "iris": ((0.30, 0.45, 0.25), 0.45, 60.0),
     "pupil": ((0.015, 0.015, 0.015), 0.45, 60.0),

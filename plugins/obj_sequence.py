@@ -61,6 +61,7 @@ _LUT4_U32 = np.ascontiguousarray(_LUT4).view(np.uint32).ravel()
 #: Default materials: Kd (diffuse), Ks (specular), Ns (shininess). Ka is 0.2 * Kd, d (opacity) 1.
 MATERIALS: dict[str, tuple[tuple[float, float, float], float, float]] = {
     "skin": ((0.80, 0.62, 0.52), 0.15, 20.0),
+    "lips": ((0.70, 0.42, 0.40), 0.15, 24.0),
     "sclera": ((0.95, 0.94, 0.92), 0.60, 120.0),
     "iris": ((0.30, 0.45, 0.25), 0.60, 120.0),
     "pupil": ((0.02, 0.02, 0.02), 0.60, 120.0),

@@ -170,6 +170,8 @@ components:
     arch_depth: 1.0
     height: 0.9
     place: {translate: [0.0, -8.18, 7.979]}
+skin_materials:   # the red of the lips: upper border to lower vermilion, out to the mouth corner
+  lips: [{rows: [33, 42], cols: [0, 7]}]
 jaw:
   pivot: [0.0, -3.2, 1.0]
   axis: [1.0, 0.0, 0.0]

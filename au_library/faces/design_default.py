@@ -655,6 +655,8 @@ def face_yaml() -> str:
         lines.append(f"  {k}: {{row: {r}, col: {c}}}")
     lines.append("components:")
     lines += _emit(components(P), 1)
+    lines.append("skin_materials:   # the red of the lips: upper border to lower vermilion, out to the mouth corner")
+    lines.append(f"  lips: [{{rows: [{ROW['upper_lip_border']}, {ROW['lower_vermilion']}], cols: [0, {COL['mouth_corner']}]}}]")
     lines.append("jaw:")
     lines += _emit(jaw(P, thetas, lm), 1)
     lines.append("neck:")

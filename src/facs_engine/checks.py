@@ -53,6 +53,9 @@ def face_findings(face: FaceRig, actuator_kinds: dict | None = None) -> Iterator
 
     if face.jaw is not None:
         yield from block(("jaw", "block"), face.jaw.block)
+    for name, blocks in face.skin_materials.items():
+        for k, b in enumerate(blocks):
+            yield from block(("skin_materials", name, k), b)
     for name, mu in face.muscles.items():
         yield from block(("muscles", name, "block"), mu.block)
         if actuator_kinds is not None:

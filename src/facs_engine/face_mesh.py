@@ -57,6 +57,26 @@ class FaceMesh:
         raise KeyError(name)
 
 
+def skin_material_ranges(face: FaceRig, topo: SkinTopology) -> tuple[tuple[str, int, int], ...]:
+    """Runs of skin triangles by material: "skin", or a ``skin_materials`` name for the quads whose four
+    corners lie in one of its blocks (on either half). Triangle order is kept (the normals' crease
+    rule indexes it), so a region becomes a few runs per lattice row."""
+    T = len(topo.triangles)
+    material = np.zeros(T, dtype=np.int32)  # 0: skin
+    names = ["skin", *face.skin_materials]
+    quad_tris = topo.quad_triangles.reshape(-1, 2)
+    corners = np.stack([topo.ring[:-1], np.roll(topo.ring, -1, axis=1)[:-1], topo.ring[1:], np.roll(topo.ring, -1, axis=1)[1:]], -1)
+    corners = corners.reshape(-1, 4)
+    r, c = topo.row[corners], topo.col[corners]
+    for k, blocks in enumerate(face.skin_materials.values(), start=1):
+        for b in blocks:
+            inside = ((r >= b.rows[0]) & (r <= b.rows[1]) & (c >= b.cols[0]) & (c <= b.cols[1])).all(axis=1)
+            material[quad_tris[inside].ravel()] = k
+    edges = np.flatnonzero(np.diff(material)) + 1
+    starts, ends = np.r_[0, edges], np.r_[edges, T]
+    return tuple((names[material[a]], int(a), int(b)) for a, b in zip(starts, ends))
+
+
 def build_face_mesh(face: FaceRig) -> FaceMesh:
     """Mirror the lattice, triangulate it, and place every component (eyes mirrored to both sides)."""
     n, m = face.lattice.shape
@@ -64,7 +84,7 @@ def build_face_mesh(face: FaceRig) -> FaceMesh:
     verts = [lattice_positions(face.lattice)]
     tris = [topo.triangles]
     nv, nt = len(verts[0]), len(tris[0])
-    parts = [Part("skin", "skin", "skin", (0, nv), (0, nt), (("skin", 0, nt),))]
+    parts = [Part("skin", "skin", "skin", (0, nv), (0, nt), skin_material_ranges(face, topo))]
     iris_colors: dict[str, tuple[float, float, float]] = {}
     for name, comp in face.components.items():
         if isinstance(comp, EyeComponent):

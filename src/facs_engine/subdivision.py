@@ -398,6 +398,7 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         if mu.params:
             d["params"] = remap_params(mu.params, mu.block, nb, rp, cp)
         muscles[name] = d
+    skin_materials = {name: [block(b) for b in blocks] for name, blocks in face.skin_materials.items()}
     jaw = None
     if face.jaw is not None:
         j = face.jaw
@@ -412,12 +413,15 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         d.pop("subdivision", None)
         d["landmarks"] = landmarks
         d["muscles"] = muscles
+        if skin_materials:
+            d["skin_materials"] = skin_materials
         if jaw is not None:
             d["jaw"] = jaw
         with _gc_paused():
             d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases}
             new = FaceRig.model_validate(d)
     else:
+        from .models.common import Block
         from .models.face import Jaw, LatticePoint, Muscle
 
         lattice = Lattice.model_construct(
@@ -427,6 +431,7 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
             "lattice": lattice,
             "landmarks": {k: LatticePoint(**v) for k, v in landmarks.items()},
             "muscles": {k: Muscle.model_validate(v) for k, v in muscles.items()},
+            "skin_materials": {k: [Block.model_validate(b) for b in v] for k, v in skin_materials.items()},
             "subdivision": [],
         }
         if jaw is not None:

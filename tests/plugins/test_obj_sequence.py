@@ -169,7 +169,7 @@ def test_mtl(tmp_path, mesh):
     run(tmp_path, mesh, make_frames(mesh, 1))
     text = (tmp_path / "tiny.mtl").read_text()
     materials = re.findall(r"^newmtl (\S+)$", text, flags=re.M)
-    assert materials == ["skin", "sclera", "iris", "pupil", "teeth"]
+    assert materials == ["skin", "lips", "sclera", "iris", "pupil", "teeth"]
     blocks = dict(zip(materials, re.split(r"^newmtl \S+$", text, flags=re.M)[1:]))
     for block in blocks.values():
         for key in ("Ka", "Kd", "Ks", "Ns", "d"):

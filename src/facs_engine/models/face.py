@@ -181,6 +181,11 @@ class FaceRig(Strict):
     jaw: Jaw | None = None
     neck: Neck | None = None
     muscles: dict[MuscleName, Muscle] = Field(default_factory=dict)
+    skin_materials: dict[MuscleName, list[Block]] = Field(
+        default_factory=dict,
+        description="skin drawn with another material (e.g. lips): lattice blocks of the designed half, mirrored; "
+        "a quad takes the material when all four corners are inside a block",
+    )
     subdivision: list[SubdivisionStep] = Field(
         default_factory=list, description="local refinements applied at load; indices stay in design-lattice terms"
     )
