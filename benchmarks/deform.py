@@ -38,7 +38,10 @@ def best_of(fn, repeat: int) -> float:
 def loop_deform(rest, face, rig, c, sample):
     """The formula, point by point and fibre by fibre, in plain Python (the way Waters-style code reads)."""
     out = {}
+    side = rig.mesh.skin.side
     for j in sample:
+        # Midline points belong to both halves: each side's actuator moves them at half strength.
+        share = 0.5 if side[j] == 0 else 1.0
         px, py, pz = rest[j]
         x, y, z = px, py, pz
         for k, name in enumerate(rig.actuators):
@@ -52,7 +55,7 @@ def loop_deform(rest, face, rig, c, sample):
                 continue
             r = math.sqrt((sx - px) ** 2 + (sy - py) ** 2 + (sz - pz) ** 2)
             if r <= mu.radius:
-                b = math.cos(r / mu.radius * math.pi / 2)
+                b = share * math.cos(r / mu.radius * math.pi / 2)
                 x += c[k] * b * (sx - bx)
                 y += c[k] * b * (sy - by)
                 z += c[k] * b * (sz - bz)
