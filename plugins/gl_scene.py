@@ -32,6 +32,8 @@ from facs_engine.errors import FacsError
 from facs_engine.face_mesh import FaceMesh
 from facs_engine.normals import VertexNormals
 
+from .materials import MATERIALS, OTHER_MATERIAL
+
 VIEWS = ("front", "top", "side", "perspective")
 CAMERAS = VIEWS + ("four",)
 #: The 2x2 layout of ``four``: (view, column, row from the top).
@@ -44,16 +46,6 @@ LIGHTINGS = {
     "symmetric": ((0.0, 0.55, 0.80), (0.0, -0.3, 1.0)),
 }
 
-#: Materials: sRGB diffuse colour, specular strength, shininess.
-MATERIALS: dict[str, tuple[tuple[float, float, float], float, float]] = {
-    "skin": ((0.86, 0.66, 0.56), 0.06, 14.0),
-    "lips": ((0.74, 0.44, 0.42), 0.10, 24.0),
-    "sclera": ((0.93, 0.92, 0.89), 0.45, 60.0),
-    "iris": ((0.30, 0.45, 0.25), 0.45, 60.0),
-    "pupil": ((0.015, 0.015, 0.015), 0.45, 60.0),
-    "teeth": ((0.92, 0.89, 0.80), 0.25, 40.0),
-}
-OTHER_MATERIAL = ((0.6, 0.6, 0.6), 0.1, 20.0)
 #: Back faces (the inside of the head, seen through the mouth): a dark oral red, multiplied in.
 BACK_TINT = (0.20, 0.06, 0.05)
 #: Least ambient-occlusion factor per part group (see SceneRenderer.__init__).

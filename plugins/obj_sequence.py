@@ -39,6 +39,7 @@ from facs_engine.hookspecs import hookimpl
 from facs_engine.normals import VertexNormals
 
 from .atomic import write_atomic
+from .materials import MATERIALS, OTHER_MATERIAL  # MTL: Kd, Ks, Ns; Ka is 0.2 * Kd, d (opacity) 1
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = "facs-engine obj sequence"
@@ -58,16 +59,6 @@ _LUT4 = (
 )
 _LUT4_U32 = np.ascontiguousarray(_LUT4).view(np.uint32).ravel()
 
-#: Default materials: Kd (diffuse), Ks (specular), Ns (shininess). Ka is 0.2 * Kd, d (opacity) 1.
-MATERIALS: dict[str, tuple[tuple[float, float, float], float, float]] = {
-    "skin": ((0.80, 0.62, 0.52), 0.15, 20.0),
-    "lips": ((0.70, 0.42, 0.40), 0.15, 24.0),
-    "sclera": ((0.95, 0.94, 0.92), 0.60, 120.0),
-    "iris": ((0.30, 0.45, 0.25), 0.60, 120.0),
-    "pupil": ((0.02, 0.02, 0.02), 0.60, 120.0),
-    "teeth": ((0.93, 0.91, 0.84), 0.30, 60.0),
-}
-_OTHER_MATERIAL = ((0.60, 0.60, 0.60), 0.20, 30.0)
 
 
 # -- vectorised number formatting -------------------------------------------------------------------
@@ -408,7 +399,7 @@ class ObjSequence(Backend):
         iris = next(iter(mesh.iris_colors.values()), MATERIALS["iris"][0])
         lines = [f"# facs-engine materials of face {json.dumps(self.info.face)}"]
         for mat in list(MATERIALS) + [m for m in used if m not in MATERIALS]:
-            kd, ks, ns = MATERIALS.get(mat, _OTHER_MATERIAL)
+            kd, ks, ns = MATERIALS.get(mat, OTHER_MATERIAL)
             if mat == "iris":
                 kd = tuple(iris)
             elif mat in iris_by_part:
