@@ -6,11 +6,9 @@ import pytest
 from facs_engine.actuators.muscle import displacement
 from facs_engine.intensity import AURef
 from facs_engine.models.action_unit import ActionUnit
-from facs_engine.models.face import FaceRig
 from facs_engine.plugins import Plugins
 from facs_engine.rig import Rig
 
-from conftest import tiny_face_dict
 
 KINDS = Plugins(entry_points=False).actuator_kinds()
 AUS = {

@@ -16,7 +16,7 @@ from .errors import FacsError
 from .face_mesh import FaceMesh, build_face_mesh
 from .intensity import AURef, parse_au_list
 from .jaw import JawRig
-from .lattice import LEFT, RIGHT
+from .lattice import LEFT
 from .operator import DisplacementOperator
 from .models.action_unit import CHANNELS, ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
