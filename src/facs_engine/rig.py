@@ -56,9 +56,9 @@ class Rig:
 
     def __init__(self, face: FaceRig, aus: dict[int, ActionUnit], actuator_kinds: dict | None = None):
         if actuator_kinds is None:
-            from .plugins import Plugins
+            from .api import default_plugins  # the process's plugin manager: entry points load once
 
-            actuator_kinds = Plugins().actuator_kinds()
+            actuator_kinds = default_plugins().actuator_kinds()
         if face.subdivision:
             from .subdivision import refine_face
 
