@@ -180,7 +180,7 @@ class Headless(Backend):
             supersample=o.supersample,
             shading=o.shading,
             background=o.background,
-            creases=info.meta.get("creases", ()),
+            creases=info.creases,
             occlusion=o.occlusion,
             lighting=o.lighting,
             gl=o.gl,

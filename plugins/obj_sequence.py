@@ -286,7 +286,7 @@ class ObjSequence(Backend):
             self._face_block = self._build_face_block(mesh, material_of)
             self._mtllib = f"mtllib {self.mtl_file}\n".encode()
             self._normals = (
-                VertexNormals(self._n_vertices, mesh.triangles, mesh.skin, info.meta.get("creases", ()))
+                VertexNormals(self._n_vertices, mesh.triangles, mesh.skin, info.creases)
                 if self.options.normals
                 else None
             )

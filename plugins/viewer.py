@@ -854,23 +854,12 @@ class ViewerBackend(Backend):
     def finish(self, error: BaseException | None) -> None:
         if error is not None or not hasattr(self, "info"):
             return
-        rig = library = None
-        try:  # live sliders need the rig: the shipped library's face of this name, if it has one
-            from facs_engine.api import default_plugins, load_library
-            from facs_engine.rig import Rig
-
-            plugins = default_plugins()
-            lib = load_library(plugins=plugins)
-            if self.info.face in lib.faces:
-                candidate = Rig(lib.face(self.info.face), lib.action_units(), plugins.actuator_kinds())
-                if candidate.mesh.rest.shape == self.info.mesh.rest.shape:
-                    rig, library = candidate, lib
-        except FacsError:
-            pass
+        # Live sliders pose the very rig and library that made the frames (a user's own face included).
+        rig, library = self.info.rig, self.info.library
         o = self.options
         v = Viewer(
             mesh=self.info.mesh, frames=self.frames, fps=self.info.fps, rig=rig, library=library,
-            creases=self.info.meta.get("creases", ()), title=f"facs-engine - {self.info.name}",
+            creases=self.info.creases, title=f"facs-engine - {self.info.name}",
             width=o.width, height=o.height, panel=o.panel, camera=o.camera, samples=o.samples,
             shading=o.shading, loop=o.loop, playing=o.play,
         )  # fmt: skip

@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .face_mesh import FaceMesh
+
+if TYPE_CHECKING:  # only for annotations: back ends receive the objects, the module needs no import
+    from .library import Library
+    from .rig import Rig
 
 
 @dataclass(frozen=True)
@@ -15,7 +20,9 @@ class SequenceInfo:
 
     name : the timeline's (or expression's) name; fps : frames per second; frame_count : frames to come;
     mesh : topology, parts and rest positions (the same for every frame); face : the face's name;
-    actuators : names of the compiled actuators, the order of ``Frame.coefficients``.
+    actuators : names of the compiled actuators, the order of ``Frame.coefficients``;
+    creases : skin lattice rows whose normals average only the quads above (the upper-lid edge), in the
+    rig's (refined) rows; rig, library : what made the frames, for back ends that pose live (the viewer).
     """
 
     name: str
@@ -24,7 +31,9 @@ class SequenceInfo:
     mesh: FaceMesh
     face: str
     actuators: tuple[str, ...]
-    meta: dict = field(default_factory=dict)
+    creases: tuple[int, ...] = ()
+    rig: Rig | None = field(default=None, repr=False, compare=False)
+    library: Library | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)

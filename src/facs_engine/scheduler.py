@@ -133,5 +133,7 @@ class Scheduler:
             mesh=self.rig.mesh,
             face=face.face,
             actuators=self.rig.actuators,
-            meta={"creases": tuple(face.lattice.creases)},
+            creases=tuple(face.lattice.creases),
+            rig=self.rig,
+            library=self.library,
         )

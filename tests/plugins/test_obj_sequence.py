@@ -28,7 +28,7 @@ def mesh(tiny_face):
 
 
 def make_info(mesh, frame_count: int, face: str = "tiny", creases=(2,)) -> SequenceInfo:
-    return SequenceInfo("smile test", 24.0, frame_count, mesh, face, ACTUATORS, {"creases": creases})
+    return SequenceInfo("smile test", 24.0, frame_count, mesh, face, ACTUATORS, creases=tuple(creases))
 
 
 def make_frames(mesh, count: int, seed: int = 1) -> list[Frame]:
