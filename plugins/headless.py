@@ -7,7 +7,7 @@ Output folder layout (``--out DIR``)::
     DIR/<name>.mp4          with ``--set mp4=true``: the whole sequence at the timeline's fps, H.264
                             (yuv420p); written under a temporary name and renamed at a successful finish
 
-The GL context (OSMesa or EGL, ``--set gl=``), buffers, shaders and framebuffers are made once in
+The GL context (EGL or OSMesa, ``--set gl=``), buffers, shaders and framebuffers are made once in
 ``start``; a frame uploads the vertices that moved and the recomputed normals, draws, and reads the
 image back. PNG compression runs in a small thread pool and the MP4 encoder (the ffmpeg binary that
 the imageio-ffmpeg wheel carries) is fed raw RGB frames from a writer thread, so encoding overlaps
@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field
 
 from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
@@ -36,28 +36,20 @@ from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.hookspecs import hookimpl
 
 from .atomic import is_temp_name, temp_name
+from .gl import HEADLESS_PACKAGES, unavailable_reason
+from .gl.settings import RenderSettings
 from .png import write_png
 
 #: PNG frames compressed at once (bounds memory while the GL thread runs ahead).
 _MAX_PENDING = 6
 
 
-class HeadlessOptions(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class HeadlessOptions(RenderSettings):
+    """The render settings, at least 16 x 16, plus what to write and which headless GL to use."""
 
     width: int = Field(640, ge=16, le=8192, description="image width, pixels")
     height: int = Field(480, ge=16, le=8192, description="image height, pixels")
-    camera: Literal["front", "top", "side", "perspective", "four"] = Field(
-        "front", description="the paper's views, or 'four' for all four in a 2x2 layout"
-    )
-    background: str = Field("#9ea1a6", description="background colour, sRGB: '#rrggbb' or 'r,g,b'")
-    shading: Literal["gouraud", "phong"] = Field("gouraud", description="per-vertex (the paper's) or per-pixel lighting")
-    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel (0 or 1: none)")
-    supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
-    occlusion: float = Field(1.0, ge=0.0, le=1.0, description="strength of the cavity darkening (mouth, nostrils)")
-    lighting: Literal["studio", "symmetric"] = Field("studio", description="key light from the upper left, or from above the camera")
-    wireframe: bool = Field(False, description="overlay the mesh's edges")
-    gl: Literal["auto", "osmesa", "egl"] = Field("auto", description="headless GL: OSMesa, EGL, or the first that works")
+    gl: Literal["auto", "egl", "osmesa"] = Field("auto", description="headless GL: EGL, OSMesa, or the first that works (EGL first)")
     png: bool = Field(True, description="write one PNG per frame")
     mp4: bool = Field(False, description="write <name>.mp4 (H.264) at the sequence's fps")
     crf: int = Field(18, ge=0, le=51, description="MP4 quality (x264 CRF; lower is better)")
@@ -65,17 +57,6 @@ class HeadlessOptions(BaseModel):
     prefix: str = Field(
         "frame_", pattern=r"^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*)?$", description="file name prefix of the PNG frames"
     )
-
-    @field_validator("background")
-    @classmethod
-    def _color(cls, v: str) -> str:
-        from .gl_scene import parse_color
-
-        try:
-            parse_color(v)
-        except FacsError as exc:
-            raise ValueError(str(exc)) from None
-        return v
 
 
 def _safe_name(text: str, fallback: str = "sequence") -> str:
@@ -158,41 +139,35 @@ class Headless(Backend):
     """Offscreen Gouraud-shaded render of every frame to PNG files and/or an MP4."""
 
     name = "headless"
-    description = "offscreen OpenGL (OSMesa/EGL) render: PNG per frame and/or an H.264 MP4; four views"
+    description = unavailable_reason(HEADLESS_PACKAGES) or (
+        "offscreen OpenGL (EGL/OSMesa) render: PNG per frame and/or an H.264 MP4; four views"
+    )
     Options = HeadlessOptions
 
+    renderer = None
+    _pool: ThreadPoolExecutor | None = None
+    _mp4: "Mp4Writer | None" = None
+    _started = False
+
     def start(self, info: SequenceInfo) -> None:
-        from .gl_scene import SceneRenderer
+        from .gl.scene import SceneRenderer
 
         o = self.options
         if not (o.png or o.mp4):
             raise FacsError("backend headless: nothing to write: set png=true or mp4=true")
-        self.info = info
         self.out = Path(self.out) if self.out is not None else Path("out") / _safe_name(info.name)
         self.out.mkdir(parents=True, exist_ok=True)
         self._width = max(4, len(str(max(info.frame_count - 1, 0))))
         self._frame_re = re.compile(re.escape(o.prefix) + r"\d{4,}\.png")
-        self.renderer = SceneRenderer(
-            info.mesh,
-            width=o.width,
-            height=o.height,
-            samples=o.samples,
-            supersample=o.supersample,
-            shading=o.shading,
-            background=o.background,
-            creases=info.creases,
-            occlusion=o.occlusion,
-            lighting=o.lighting,
-            gl=o.gl,
-        )
-        self._pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="facs-png") if o.png else None
         self._pending: list[Future] = []
         self._written: list[str] = []
-        self._mp4 = None
+        # From here on ``finish`` releases whatever was made, also when a later step fails.
+        self._started = True
+        self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
+        if o.png:
+            self._pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="facs-png")
         if o.mp4:
             self._mp4 = Mp4Writer(self.out / f"{_safe_name(info.name)}.mp4", o.width, o.height, info.fps, o.crf)
-        self.encode_seconds = 0.0
-        self._started = True
 
     def frame_file(self, index: int) -> str:
         return f"{self.options.prefix}{index:0{self._width}d}.png"
@@ -200,7 +175,7 @@ class Headless(Backend):
     def frame(self, frame: Frame) -> None:
         r = self.renderer
         r.set_vertices(frame.vertices)
-        r.render(self.options.camera, wireframe=self.options.wireframe)
+        r.render()
         image = r.read()
         if self._mp4 is not None:
             self._mp4.write(image)
@@ -212,7 +187,8 @@ class Headless(Backend):
             self._written.append(name)
 
     def finish(self, error: BaseException | None) -> None:
-        if not getattr(self, "_started", False):
+        """Wait for the encoders, close the MP4, release GL: whatever ``start`` made, also after a failure."""
+        if not self._started:
             return
         self._started = False
         failure: BaseException | None = None
@@ -224,16 +200,17 @@ class Headless(Backend):
                     failure = failure or exc
             self._pending = []
         finally:
-            if self._pool is not None:
-                self._pool.shutdown(wait=True)
-                self._pool = None
+            pool, self._pool = self._pool, None
             mp4, self._mp4 = self._mp4, None
+            renderer, self.renderer = self.renderer, None
             try:
+                if pool is not None:
+                    pool.shutdown(wait=True)
                 if mp4 is not None:
                     mp4.close(ok=error is None and failure is None)
             finally:
-                self.timings = self.renderer.timings
-                self.renderer.release()
+                if renderer is not None:
+                    renderer.release()
         if failure is not None and error is None:
             raise failure
         if error is None and self.options.png:
@@ -247,18 +224,6 @@ class Headless(Backend):
                 continue
             if self._frame_re.fullmatch(path.name) or (is_temp_name(path.name) and self.options.prefix in path.name):
                 path.unlink(missing_ok=True)
-
-
-# -- one-off renders (tests, gallery, goldens) -----------------------------------------------------
-def render_image(vertices, mesh, *, camera="front", creases=(), **options) -> np.ndarray:
-    """One image of ``vertices`` with a throw-away renderer (``options``: SceneRenderer keywords)."""
-    from .gl_scene import SceneRenderer
-
-    r = SceneRenderer(mesh, creases=creases, **options)
-    try:
-        return r.image(vertices, camera)
-    finally:
-        r.release()
 
 
 @hookimpl

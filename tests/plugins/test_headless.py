@@ -15,8 +15,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("moderngl")
-
 from facs_engine.api import load_library, render  # noqa: E402
 from facs_engine.errors import FacsError  # noqa: E402
 from facs_engine.intensity import parse_au_list  # noqa: E402
@@ -24,15 +22,23 @@ from facs_engine.plugins import Plugins  # noqa: E402
 from facs_engine.rig import Rig  # noqa: E402
 from facs_engine.scheduler import Scheduler  # noqa: E402
 from facs_engine_plugins import headless  # noqa: E402
-from facs_engine_plugins.gl_context import create_context  # noqa: E402
-from facs_engine_plugins.gl_scene import CAMERAS, SceneRenderer, draw_ranges  # noqa: E402
-from facs_engine_plugins.png import encode_png, read_png, write_png  # noqa: E402
+from facs_engine_plugins.gl.camera import CAMERAS  # noqa: E402
+from facs_engine_plugins.gl.context import create_context  # noqa: E402
+from facs_engine_plugins.gl.scene import SceneRenderer, draw_ranges  # noqa: E402
+from facs_engine_plugins.png import encode_png, write_png  # noqa: E402
+from PIL import Image  # noqa: E402
 
 pytestmark = pytest.mark.gl
 
 GOLDENS = Path(__file__).parent / "goldens"
 REGENERATE = os.environ.get("FACS_REGENERATE_GOLDENS") == "1"
 SIZE = 256
+
+
+def read_png(path) -> np.ndarray:
+    """The pixels of a PNG, decoded by Pillow (an independent decoder): (H, W[, C]) uint8."""
+    with Image.open(path) as im:
+        return np.asarray(im).copy()
 
 
 def _gl_available(kind: str) -> bool:
@@ -57,7 +63,7 @@ def shipped():
 @pytest.fixture(scope="module")
 def default_renderer(shipped):
     lib, rig = shipped
-    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, lighting="symmetric", gl="osmesa")
+    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, lighting="symmetric")
     yield r
     r.release()
 
@@ -219,7 +225,8 @@ def test_golden_under_osmesa_and_egl(tiny, gl):
     glc = create_context(gl)
     try:
         assert glc.kind == gl
-        assert "llvmpipe" in glc.renderer or glc.renderer  # whatever the driver, it renders
+        assert glc.ctx.version_code >= 330, glc.ctx.version_code  # the core profile the shaders need
+        assert glc.renderer != "?"
     finally:
         glc.release()
     img = _golden_render(rig, lib, "front", gl)
@@ -229,7 +236,7 @@ def test_golden_under_osmesa_and_egl(tiny, gl):
 
 
 def test_no_gl_at_all_names_the_packages(monkeypatch):
-    from facs_engine_plugins import gl_context
+    from facs_engine_plugins.gl import context as gl_context
 
     def missing(*a, **k):
         raise OSError("cannot open shared object file")
@@ -257,6 +264,38 @@ def test_other_render_paths_produce_a_face(tiny, tmp_path, opts):
     corner = img[0, 0].astype(int)
     assert np.abs(corner - bg).max() <= 2  # the background colour, sRGB in = sRGB out
     assert (np.abs(img.astype(int) - bg).max(axis=2) > 20).mean() > 0.2  # and a face
+
+
+def test_auto_tries_egl_first_then_osmesa(monkeypatch):
+    from facs_engine_plugins.gl import context as gl_context
+
+    tried = []
+
+    def fake(kind, works):
+        def make():
+            tried.append(kind)
+            if not works:
+                raise OSError(f"no {kind}")
+            return gl_context.GLContext(ctx=None, kind=kind)
+
+        return make
+
+    monkeypatch.setattr(gl_context, "_egl", fake("egl", True))
+    monkeypatch.setattr(gl_context, "_osmesa", fake("osmesa", True))
+    assert gl_context.create_context("auto").kind == "egl" and tried == ["egl"]
+    tried.clear()
+    monkeypatch.setattr(gl_context, "_egl", fake("egl", False))  # e.g. no libEGL: fall back
+    assert gl_context.create_context("auto").kind == "osmesa" and tried == ["egl", "osmesa"]
+    tried.clear()
+    assert gl_context.create_context("osmesa").kind == "osmesa" and tried == ["osmesa"]  # explicit: only it
+
+
+def test_auto_gives_a_working_context_of_the_first_kind_that_works():
+    glc = create_context("auto")
+    try:
+        assert glc.kind == ("egl" if _gl_available("egl") else "osmesa")
+    finally:
+        glc.release()
 
 
 def test_gl_option_unknown_kind_is_a_user_error():
@@ -315,6 +354,33 @@ def test_failed_run_leaves_no_mp4(tiny, tmp_path):
         run_backend(be, info, frames())
     names = sorted(p.name for p in (tmp_path / "o").iterdir())
     assert names == ["frame_0000.png", "frame_0001.png"], names
+
+
+def test_failed_start_releases_what_it_made(tiny, tmp_path, monkeypatch):
+    """A start that fails after the renderer exists (here: the MP4 writer) leaks no GL or threads."""
+    import threading
+
+    from facs_engine_plugins.gl.scene import SceneRenderer as Renderer
+
+    lib, rig, _ = tiny
+    released = []
+    real_release = Renderer.release
+    monkeypatch.setattr(Renderer, "release", lambda self: (released.append(self.ctx is not None), real_release(self)))
+
+    def broken_writer(*a, **k):
+        raise FacsError("backend headless: mp4: no ffmpeg")
+
+    monkeypatch.setattr(headless, "Mp4Writer", broken_writer)
+    info = Scheduler(rig, lib).info("boom", 24.0, 3)
+    be = headless.Headless(headless.Headless.parse_options({"width": 32, "height": 32, "mp4": True}), tmp_path / "o")
+    with pytest.raises(FacsError, match="no ffmpeg") as exc:
+        be.start(info)
+    be.finish(exc.value)  # what the runner does when start raises
+    assert released == [True]  # the renderer (and its own context) was released once
+    assert be.renderer is None and be._pool is None
+    assert not [t for t in threading.enumerate() if t.name.startswith("facs-png")]
+    be.finish(None)  # a second finish is a no-op
+    assert released == [True]
 
 
 # -- renderer internals ------------------------------------------------------------------------------

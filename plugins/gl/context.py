@@ -1,9 +1,10 @@
 """Headless OpenGL contexts for the render back ends: OSMesa (via ctypes) or EGL, hosting moderngl.
 
-``create_context("auto")`` tries OSMesa first (pure software, needs no display and no GPU; Debian
-package ``libosmesa6``), then EGL (``libegl1`` with Mesa's EGL driver, which falls back to llvmpipe
-without a GPU). Both give an OpenGL 3.3+ core context; when neither works a
-:class:`facs_engine.errors.FacsError` names the system package to install.
+``create_context("auto")`` tries EGL first (``libegl1`` with Mesa's EGL driver: a GPU when there is
+one, else llvmpipe; needs no display), then OSMesa (pure software; Debian package ``libosmesa6``),
+which Mesa 25.1 removed, so newer distributions lack it; ``"osmesa"`` still picks it explicitly.
+Both give an OpenGL 3.3+ core context; when neither works a :class:`facs_engine.errors.FacsError`
+names the system package to install.
 
 moderngl is imported lazily, inside functions, so importing this module never needs GL.
 """
@@ -17,7 +18,11 @@ from typing import Any
 
 from facs_engine.errors import FacsError
 
-GL_KINDS = ("auto", "osmesa", "egl")
+RENDER_EXTRA_HINT = "install the render extra: pip install -e '.[render]' (or run scripts/bootstrap.sh)"
+
+GL_KINDS = ("auto", "egl", "osmesa")
+#: The order ``gl=auto`` tries.
+AUTO_ORDER = ("egl", "osmesa")
 
 # OSMesa constants (GL/osmesa.h)
 _OSMESA_RGBA = 0x1908
@@ -170,17 +175,16 @@ def _import_moderngl() -> None:
         import moderngl  # noqa: F401
     except ImportError as exc:
         raise FacsError(
-            f"the render back ends need the Python package moderngl ({exc}); "
-            "install the render extra: pip install -e '.[render]' (or run scripts/bootstrap.sh)"
+            f"the render back ends need the Python package moderngl ({exc}); {RENDER_EXTRA_HINT}"
         ) from None
 
 
 def create_context(kind: str = "auto") -> GLContext:
-    """A headless OpenGL 3.3+ context: ``kind`` is "osmesa", "egl" or "auto" (OSMesa, then EGL)."""
+    """A headless OpenGL 3.3+ context: ``kind`` is "egl", "osmesa" or "auto" (EGL, then OSMesa)."""
     if kind not in GL_KINDS:
         raise FacsError(f"--set gl={kind}: choose one of {', '.join(GL_KINDS)}")
     _import_moderngl()
-    order = ["osmesa", "egl"] if kind == "auto" else [kind]
+    order = AUTO_ORDER if kind == "auto" else (kind,)
     why: dict[str, str] = {}
     for k in order:
         try:
@@ -190,6 +194,7 @@ def create_context(kind: str = "auto") -> GLContext:
     hints = {
         "osmesa": "OSMesa (Debian package libosmesa6: apt-get install libosmesa6)",
         "egl": "EGL (Debian packages libegl1 libegl-mesa0: apt-get install libegl1 libegl-mesa0)",
+        # Mesa 25.1 dropped OSMesa; where the package no longer exists, EGL is the way.
     }
     lines = [f"no headless OpenGL 3.3 context could be created (--set gl={kind}):"]
     lines += [f"  {hints[k]} failed: {why[k]}" for k in order]

@@ -1,0 +1,404 @@
+"""The renderer shared by the ``headless`` and ``viewer`` back ends (moderngl, OpenGL 3.3 core).
+
+* The mesh is uploaded once: a static index buffer, and dynamic position and normal buffers that are
+  rewritten each frame only in the blocks of vertices that changed.
+* Normals are recomputed every frame with :class:`facs_engine.normals.VertexNormals` (the paper's
+  crease rule for the upper-lid edge, §5).
+* Gouraud shading by default (the paper's): lighting per vertex in the vertex shader, colours
+  interpolated; ``shading="phong"`` lights per fragment instead (``shaders/lighting.glsl``).
+* Materials by triangle range (skin, sclera, iris with the mesh's iris colours, pupil, teeth); colours
+  are given in sRGB, lit in linear light, and encoded to sRGB once at the end (after the MSAA resolve
+  and the supersampling box filter, both done in linear light).
+* Cavities: the ambient-occlusion bake of :mod:`.occlusion`, per vertex. Back faces are lit two-sided
+  but tinted a dark mouth red, so looking into the head through an opening never shows bright skin.
+* Cameras: :mod:`.camera` (the paper's four views and the 2x2 ``four`` layout).
+
+The passes, in order: ``render`` draws the scene into ``fbo_scene`` (MSAA when ``samples``) and
+resolves it into the linear texture ``tex_linear``; ``present`` box-filters and encodes that into a
+target (the offscreen ``fbo_out`` that ``read`` reads, or a window). A later pass (a post-process
+anti-aliasing filter, say) fits between the two.
+
+moderngl is imported lazily (by :mod:`.context`), so importing this module needs no GL.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from typing import Iterable
+
+import numpy as np
+
+from facs_engine.errors import FacsError
+from facs_engine.face_mesh import FaceMesh
+from facs_engine.normals import VertexNormals
+
+from ..materials import MATERIALS, OTHER_MATERIAL
+from . import shaders
+from .camera import Camera, Framing, Viewport
+from .color import linear_tuple, srgb_to_linear
+from .occlusion import ambient_occlusion, with_floors
+from .settings import LIGHTINGS, RenderSettings
+
+#: Back faces (the inside of the head, seen through the mouth): a dark oral red, multiplied in.
+BACK_TINT = (0.20, 0.06, 0.05)
+WIRE_COLOR = (0.08, 0.10, 0.16)
+
+_GL_SRGB8_ALPHA8 = 0x8C43
+_GL_FRAMEBUFFER_SRGB = 0x8DB9
+
+
+@dataclass
+class Timings:
+    """Seconds spent, accumulated over frames."""
+
+    normals: float = 0.0
+    upload: float = 0.0
+    draw: float = 0.0
+    readback: float = 0.0
+    frames: int = 0
+    uploaded_bytes: int = 0
+
+
+@dataclass(frozen=True)
+class DrawRange:
+    material: str
+    kd: tuple[float, float, float]  # linear
+    ks: float
+    shininess: float
+    first: int  # first index (3 * triangle)
+    count: int  # indices
+
+
+def draw_ranges(mesh: FaceMesh) -> list[DrawRange]:
+    """Triangle ranges by material in triangle order, iris colours per eye; adjacent equal ones merged."""
+    T = len(mesh.triangles)
+    spans: list[tuple[int, int, str, tuple]] = []
+    covered = np.zeros(T, dtype=bool)
+    for part in mesh.parts:
+        default = {"skin": "skin", "teeth": "teeth", "eyes": "sclera"}.get(part.group, part.group)
+        a, b = part.triangles
+        inner = sorted(part.materials, key=lambda m: m[1])
+        pos = a
+        for mat, ma, mb in inner:
+            if ma > pos:
+                spans.append((pos, ma, default, MATERIALS.get(default, OTHER_MATERIAL)))
+            kd, ks, sh = MATERIALS.get(mat, OTHER_MATERIAL)
+            if mat == "iris" and part.name in mesh.iris_colors:
+                kd = tuple(mesh.iris_colors[part.name])
+            spans.append((ma, mb, mat, (kd, ks, sh)))
+            pos = max(pos, mb)
+        if pos < b:
+            spans.append((pos, b, default, MATERIALS.get(default, OTHER_MATERIAL)))
+        covered[a:b] = True
+    if not covered.all():
+        for t0 in np.flatnonzero(np.diff(np.r_[0, (~covered).astype(int), 0]) == 1):
+            t1 = t0 + int(np.argmax(covered[t0:])) if covered[t0:].any() else T
+            spans.append((int(t0), int(t1), "other", OTHER_MATERIAL))
+    spans.sort()
+    out: list[DrawRange] = []
+    for a, b, name, (kd, ks, sh) in spans:
+        if b <= a:
+            continue
+        lin = tuple(float(x) for x in srgb_to_linear(kd))
+        if out and out[-1].material == name and out[-1].kd == lin and out[-1].first + out[-1].count == 3 * a:
+            last = out[-1]
+            out[-1] = replace(last, count=last.count + 3 * (b - a))
+        else:
+            out.append(DrawRange(name, lin, float(ks), float(sh), 3 * a, 3 * (b - a)))
+    return out
+
+
+def _unit(d) -> tuple[float, float, float]:
+    d = np.asarray(d, dtype=np.float64)
+    return tuple(float(x) for x in d / np.linalg.norm(d))  # type: ignore[return-value]
+
+
+class SceneRenderer:
+    """Renders one FaceMesh to an offscreen image (or a window's framebuffer).
+
+    ``set_vertices(v)`` then ``render(camera)`` then ``read()`` -> (H, W, 3) uint8 sRGB, top row first.
+    ``settings``: a :class:`RenderSettings` (its fields may also be given as keywords, which win).
+    ``context`` is a :class:`.context.GLContext`; without one a headless context of kind ``gl``
+    is created (and released by :meth:`release`).
+    """
+
+    #: Vertices per upload block: a block is rewritten when any of its vertices moved.
+    BLOCK = 256
+
+    def __init__(
+        self,
+        mesh: FaceMesh,
+        settings: RenderSettings | None = None,
+        *,
+        creases: Iterable[int] = (),
+        gl: str = "auto",
+        context=None,
+        **overrides,
+    ):
+        if settings is None or overrides:
+            from pydantic import ValidationError
+
+            base = settings.model_dump() if settings is not None else {}
+            try:
+                settings = RenderSettings.model_validate({**base, **overrides})
+            except ValidationError as exc:
+                raise FacsError("render settings: " + "; ".join(
+                    f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())) from None
+        from .context import create_context
+
+        self.settings = s = settings
+        self.mesh = mesh
+        self.width, self.height = s.width, s.height
+        self.supersample = s.supersample
+        self.background = s.background_rgb
+        key, fill = LIGHTINGS[s.lighting]
+        self.lights = (_unit(key), _unit(fill))
+        self.timings = Timings()
+        self._own_context = context is None
+        self.glc = create_context(gl) if context is None else context
+        self.ctx = self.glc.ctx
+        try:
+            self._build(mesh, creases)
+        except BaseException:
+            self.release()  # what was made so far, and the context if it is ours
+            raise
+
+    def _build(self, mesh: FaceMesh, creases: Iterable[int]) -> None:
+        s, ctx = self.settings, self.ctx
+        self.samples = 0 if s.samples <= 1 else min(s.samples, int(ctx.max_samples))
+
+        V = mesh.rest.shape[0]
+        self.n_vertices = V
+        self.normals = VertexNormals(V, mesh.triangles, mesh.skin, tuple(creases))
+        rest = np.ascontiguousarray(mesh.rest, dtype=np.float32)
+        self.framing = Framing(rest)
+        self.ranges = draw_ranges(mesh)
+
+        self.glc.make_current()
+        self.prog = {"gouraud": shaders.program(ctx, "gouraud"), "phong": shaders.program(ctx, "phong")}
+        self.prog_flat = shaders.program(ctx, "flat")
+        # Offscreen: an sRGB output texture encodes in hardware; a window: encode in the shader.
+        self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0)
+        self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=1)
+
+        self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
+        self.vbo_pos = ctx.buffer(reserve=V * 12, dynamic=True)
+        self.vbo_nrm = ctx.buffer(reserve=V * 16, dynamic=True)
+        self.vao = {
+            name: ctx.vertex_array(
+                prog, [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm")], index_buffer=self.ibo, index_element_size=4
+            )
+            for name, prog in self.prog.items()
+        }
+        self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
+        self.vao_final = ctx.vertex_array(self.prog_final, [])
+        self.vao_final_encode = ctx.vertex_array(self.prog_final_encode, [])
+
+        self._make_targets()
+
+        self._pos = np.zeros((V, 3), dtype=np.float32)
+        self._nrm = np.zeros((V, 4), dtype=np.float32)
+        self._have = False
+        if s.occlusion > 0:
+            ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
+        else:
+            ao = np.ones(V, np.float32)
+        self.ao = with_floors(ao, mesh.parts)
+        self._nrm[:, 3] = self.ao
+        self.set_vertices(rest)
+        self.timings = Timings()
+
+    # -- targets ----------------------------------------------------------------------------------
+    def _make_targets(self) -> None:
+        ctx = self.ctx
+        W, H = self.width * self.supersample, self.height * self.supersample
+        limit = int(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384))
+        if max(W, H) > limit:
+            raise FacsError(f"render size {W}x{H} (with supersample {self.supersample}) exceeds the GL limit {limit}")
+        self.render_size = (W, H)
+        # The scene is lit in linear light and stored sRGB-encoded (8 bits, no banding): with
+        # GL_FRAMEBUFFER_SRGB on, writes and the MSAA resolve encode, and sampling decodes. Half-float
+        # targets cost llvmpipe about 1.6x the draw time with 4x MSAA.
+        self.tex_linear = ctx.texture((W, H), 4, internal_format=_GL_SRGB8_ALPHA8)
+        self._targets = [self.tex_linear]
+        if self.samples:
+            msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=_GL_SRGB8_ALPHA8)
+            msaa_depth = ctx.depth_renderbuffer((W, H), samples=self.samples)
+            self.fbo_scene = ctx.framebuffer([msaa], msaa_depth)
+            self.fbo_linear = ctx.framebuffer([self.tex_linear])
+            self._targets += [msaa, msaa_depth, self.fbo_scene, self.fbo_linear]
+        else:
+            depth = ctx.depth_renderbuffer((W, H))
+            self.fbo_scene = ctx.framebuffer([self.tex_linear], depth)
+            self.fbo_linear = self.fbo_scene
+            self._targets += [depth, self.fbo_scene]
+        out = ctx.texture((self.width, self.height), 4, internal_format=_GL_SRGB8_ALPHA8)
+        self.fbo_out = ctx.framebuffer([out])
+        self._targets += [out, self.fbo_out]
+        self._readbuf = bytearray(self.width * self.height * 3)
+
+    # -- geometry ---------------------------------------------------------------------------------
+    def set_vertices(self, vertices: np.ndarray) -> None:
+        """New positions (V, 3) cm: recompute normals, upload the blocks that changed."""
+        v = np.asarray(vertices, dtype=np.float32)
+        if v.shape != (self.n_vertices, 3):
+            raise FacsError(f"frame has vertices of shape {v.shape}, the mesh has {self.n_vertices}")
+        t0 = time.perf_counter()
+        n = self.normals(v)
+        t1 = time.perf_counter()
+        self.glc.make_current()
+        if not self._have:
+            self._pos[:] = v
+            self._nrm[:, :3] = n
+            self.vbo_pos.write(self._pos.tobytes())
+            self.vbo_nrm.write(self._nrm.tobytes())
+            self.timings.uploaded_bytes += self._pos.nbytes + self._nrm.nbytes
+            self._have = True
+        else:
+            self._upload_changed(self._pos, v, self.vbo_pos, slice(0, 3))
+            self._upload_changed(self._nrm, n, self.vbo_nrm, slice(0, 3))
+        t2 = time.perf_counter()
+        self.timings.normals += t1 - t0
+        self.timings.upload += t2 - t1
+
+    def _upload_changed(self, cpu: np.ndarray, new: np.ndarray, buf, cols: slice) -> None:
+        changed = np.any(cpu[:, cols] != new, axis=1)
+        if not changed.any():
+            return
+        B = self.BLOCK
+        nb = -(-len(changed) // B)
+        pad = np.zeros(nb * B, dtype=bool)
+        pad[: len(changed)] = changed
+        blocks = pad.reshape(nb, B).any(axis=1)
+        edges = np.diff(np.r_[0, blocks.astype(np.int8), 0])
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        cpu[:, cols] = new
+        row = cpu.shape[1] * 4
+        for s, e in zip(starts, ends):
+            a, b = s * B, min(e * B, len(cpu))
+            buf.write(cpu[a:b].tobytes(), offset=a * row)
+            self.timings.uploaded_bytes += (b - a) * row
+
+    @property
+    def vertices(self) -> np.ndarray:
+        return self._pos
+
+    # -- cameras ----------------------------------------------------------------------------------
+    def camera(self, view: str, aspect: float | None = None) -> Camera:
+        """The preset ``view`` framing the rest mesh for ``aspect`` (default: the image's)."""
+        return self.framing.camera(view, aspect or self.width / self.height)
+
+    def viewports(self, camera: str | Camera) -> list[tuple[Camera, Viewport]]:
+        """(camera, (x, y, w, h) GL viewport, y from the bottom) per view of ``camera`` in the image."""
+        return self.framing.viewports(camera, self.width, self.height)
+
+    # -- drawing ----------------------------------------------------------------------------------
+    def render(self, camera: str | Camera | None = None, wireframe: bool | None = None, shading: str | None = None) -> None:
+        """Draw the current vertices into the linear (resolved) image; None: the settings' choice."""
+        t0 = time.perf_counter()
+        s = self.settings
+        camera = s.camera if camera is None else camera
+        wireframe = s.wireframe if wireframe is None else wireframe
+        shading = shading or s.shading
+        ctx = self.ctx
+        self.glc.make_current()
+        ss = self.supersample
+        bg = srgb_to_linear(self.background)
+        fbo = self.fbo_scene
+        fbo.use()
+        ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
+        fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
+        ctx.enable(ctx.DEPTH_TEST)
+        ctx.disable(ctx.CULL_FACE)
+        if shading not in self.prog:
+            raise FacsError(f"shading {shading!r}: choose one of {', '.join(self.prog)}")
+        prog, vao = self.prog[shading], self.vao[shading]
+        views = self.viewports(camera)
+        for cam, (x, y, w, h) in views:
+            fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
+            view = cam.view().astype("f4")
+            proj = cam.projection(w / h).astype("f4")
+            prog["u_view"].write(view.T.tobytes())
+            prog["u_proj"].write(proj.T.tobytes())
+            prog["u_ortho"].value = bool(cam.ortho)
+            prog["u_back"].value = BACK_TINT
+            prog["u_occlusion"].value = 1.0 if s.occlusion > 0 else 0.0
+            prog["KEY_DIR"].value, prog["FILL_DIR"].value = self.lights
+            for r in self.ranges:
+                prog["u_kd"].value = r.kd
+                prog["u_ks"].value = r.ks
+                prog["u_shin"].value = r.shininess
+                vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
+            if wireframe:
+                self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
+                self.prog_flat["u_color"].value = linear_tuple(WIRE_COLOR)
+                ctx.wireframe = True
+                self.vao_flat.render(ctx.TRIANGLES)
+                ctx.wireframe = False
+        if len(views) > 1:  # thin separators between the quadrants
+            line = linear_tuple(np.asarray(self.background) * 0.7)
+            W, H = self.render_size
+            wl, hb = self.width // 2, self.height // 2
+            fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
+            fbo.clear(*line, 1.0, viewport=(0, hb * ss - (ss + 1) // 2, W, ss))
+        ctx.disable(ctx.DEPTH_TEST)
+        if self.samples:
+            ctx.copy_framebuffer(self.fbo_linear, self.fbo_scene)
+        ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
+        self.timings.draw += time.perf_counter() - t0
+
+    def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:
+        """Box-filter the linear image and sRGB-encode it into ``target`` at ``origin``.
+
+        ``target`` None is the offscreen sRGB image that :meth:`read` reads; any other framebuffer
+        (a window's) gets the encoding done in the shader.
+        """
+        self.glc.make_current()
+        ctx = self.ctx
+        offscreen = target is None
+        target = self.fbo_out if offscreen else target
+        target.use()
+        target.viewport = (origin[0], origin[1], self.width, self.height)
+        self.tex_linear.use(0)
+        prog, vao = (self.prog_final, self.vao_final) if offscreen else (self.prog_final_encode, self.vao_final_encode)
+        prog["u_tex"].value = 0
+        prog["u_origin"].value = tuple(int(o) for o in origin)
+        ctx.disable(ctx.DEPTH_TEST)
+        if offscreen:
+            ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
+        vao.render(ctx.TRIANGLES, vertices=3)
+        if offscreen:
+            ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
+
+    def read(self) -> np.ndarray:
+        """(H, W, 3) uint8 sRGB image of the last render, top row first (a new array)."""
+        t0 = time.perf_counter()
+        self.present()
+        self.fbo_out.read_into(self._readbuf, components=3, alignment=1)
+        img = np.frombuffer(self._readbuf, dtype=np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
+        self.timings.readback += time.perf_counter() - t0
+        self.timings.frames += 1
+        return img
+
+    def image(self, vertices: np.ndarray | None = None, camera: str | Camera | None = None, wireframe: bool | None = None) -> np.ndarray:
+        """Convenience: set vertices (if given), render, read."""
+        if vertices is not None:
+            self.set_vertices(vertices)
+        self.render(camera, wireframe=wireframe)
+        return self.read()
+
+    # -- clean-up ---------------------------------------------------------------------------------
+    def release(self) -> None:
+        """Release every GL object (and the context, if this renderer made it); safe to call twice."""
+        if self.ctx is None:
+            return
+        self.glc.make_current()
+        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "ibo", "prog_flat", "prog_final", "prog_final_encode")
+        objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
+        objs += [getattr(self, n) for n in names if hasattr(self, n)]
+        for obj in objs:
+            obj.release()
+        if self._own_context:
+            self.glc.release()
+        self.ctx = None

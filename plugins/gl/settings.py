@@ -1,0 +1,69 @@
+"""What a render looks like: one pydantic model shared by the headless and viewer back ends.
+
+:class:`RenderSettings` holds the fields both back ends take (size, camera, shading, anti-aliasing,
+background, lighting, occlusion, wireframe); each back end's ``Options`` extends it with its own
+(files for ``headless``, the window for ``viewer``) and hands ``options.render_settings()`` to the
+:class:`~facs_engine_plugins.gl.scene.SceneRenderer`.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from facs_engine.errors import FacsError
+
+from .color import parse_color
+
+#: Light rigs, view space (x right, y up, z toward the viewer): key and fill directions toward the light.
+#: "studio" lights from the upper left; "symmetric" from straight above the camera (for symmetry checks).
+LIGHTINGS = {
+    "studio": ((-0.45, 0.55, 0.70), (0.70, 0.05, 0.55)),
+    "symmetric": ((0.0, 0.55, 0.80), (0.0, -0.3, 1.0)),
+}
+SHADINGS = ("gouraud", "phong")
+DEFAULT_BACKGROUND = "#9ea1a6"  # a neutral grey
+
+CameraName = Literal["front", "top", "side", "perspective", "four"]
+
+
+class RenderSettings(BaseModel):
+    """The look of a render; ``width`` x ``height`` is the image (the viewer: the window) in pixels."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    width: int = Field(640, ge=1, le=8192, description="image width, pixels")
+    height: int = Field(480, ge=1, le=8192, description="image height, pixels")
+    camera: CameraName = Field("front", description="the paper's views, or 'four' for all four in a 2x2 layout")
+    shading: Literal["gouraud", "phong"] = Field("gouraud", description="per-vertex (the paper's) or per-pixel lighting")
+    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel (0 or 1: none)")
+    supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
+    background: str = Field(DEFAULT_BACKGROUND, description="background colour, sRGB: '#rrggbb' or 'r,g,b'")
+    lighting: Literal["studio", "symmetric"] = Field("studio", description="key light from the upper left, or from above the camera")
+    occlusion: float = Field(1.0, ge=0.0, le=1.0, description="strength of the cavity darkening (mouth, nostrils)")
+    wireframe: bool = Field(False, description="overlay the mesh's edges")
+
+    @field_validator("background", mode="before")
+    @classmethod
+    def _color(cls, v):
+        if not isinstance(v, str):  # a grey level or an (r, g, b): keep the model's type a string
+            v = ",".join(str(float(x)) for x in (v if isinstance(v, (list, tuple)) else [v]))
+        try:
+            parse_color(v)
+        except FacsError as exc:
+            raise ValueError(str(exc)) from None
+        return v
+
+    @property
+    def background_rgb(self) -> tuple[float, float, float]:
+        """The background, sRGB 0..1."""
+        return parse_color(self.background)
+
+    def render_settings(self) -> "RenderSettings":
+        """Just the render fields (a back end's Options extend this model with their own)."""
+        return RenderSettings.model_validate({k: getattr(self, k) for k in RenderSettings.model_fields})
+
+    def with_(self, **changes) -> "RenderSettings":
+        """A validated copy with ``changes``."""
+        return type(self).model_validate({**self.model_dump(), **changes})
