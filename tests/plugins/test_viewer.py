@@ -132,9 +132,9 @@ def shipped():
 
 
 def _headless(rig, vertices, size=(256, 256)) -> np.ndarray:
-    from facs_engine_plugins.gl_scene import SceneRenderer
+    from facs_engine_plugins.gl.scene import SceneRenderer
 
-    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases, gl="osmesa")
+    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases)
     try:
         return r.image(vertices, "front")
     finally:
