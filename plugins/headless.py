@@ -156,14 +156,15 @@ class Headless(Backend):
         if not (o.png or o.mp4):
             raise FacsError("backend headless: nothing to write: set png=true or mp4=true")
         self.out = Path(self.out) if self.out is not None else Path("out") / _safe_name(info.name)
-        self.out.mkdir(parents=True, exist_ok=True)
         self._width = max(4, len(str(max(info.frame_count - 1, 0))))
         self._frame_re = re.compile(re.escape(o.prefix) + r"\d{4,}\.png")
         self._pending: list[Future] = []
         self._written: list[str] = []
         # From here on ``finish`` releases whatever was made, also when a later step fails.
         self._started = True
+        # GL first: without a context nothing is written, not even the folder.
         self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
+        self.out.mkdir(parents=True, exist_ok=True)
         if o.png:
             self._pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="facs-png")
         if o.mp4:

@@ -101,3 +101,22 @@ def tiny_library(tiny_library_dir):
     from facs_engine.plugins import Plugins
 
     return Library.load([tiny_library_dir], shipped=False, actuator_kinds=Plugins(entry_points=False).actuator_kinds())
+
+
+# -- GL tests skip, with the reason, when the render extra (moderngl, glfw) is not installed -------------
+def _missing_render_packages() -> list[str]:
+    import importlib.util
+
+    return [n for n in ("moderngl", "glfw") if importlib.util.find_spec(n) is None]
+
+
+def pytest_collection_modifyitems(config, items):
+    missing = _missing_render_packages()
+    if not missing:
+        return
+    skip = pytest.mark.skip(
+        reason=f"the render extra is not installed ({', '.join(missing)} missing): pip install -e '.[test,render]'"
+    )
+    for item in items:
+        if item.get_closest_marker("gl") is not None:
+            item.add_marker(skip)
