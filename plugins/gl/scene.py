@@ -148,7 +148,6 @@ class SceneRenderer:
         from .context import create_context
 
         self.settings = s = settings
-        self.mesh = mesh
         self.width, self.height = s.width, s.height
         self.supersample = s.supersample
         self.background = s.background_rgb
@@ -204,8 +203,7 @@ class SceneRenderer:
             ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
         else:
             ao = np.ones(V, np.float32)
-        self.ao = with_floors(ao, mesh.parts)
-        self._nrm[:, 3] = self.ao
+        self._nrm[:, 3] = with_floors(ao, mesh.parts)
         self.set_vertices(rest)
         self.timings = Timings()
 

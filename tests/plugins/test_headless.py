@@ -383,6 +383,18 @@ def test_failed_start_releases_what_it_made(tiny, tmp_path, monkeypatch):
     assert released == [True]
 
 
+def test_renderer_that_cannot_be_built_releases_its_context(tiny, monkeypatch):
+    from facs_engine_plugins.gl import context as gl_context
+
+    _, rig, _ = tiny
+    released = []
+    real = gl_context.GLContext.release
+    monkeypatch.setattr(gl_context.GLContext, "release", lambda self: (released.append(self.kind), real(self)))
+    with pytest.raises(FacsError, match="exceeds the GL limit"):
+        SceneRenderer(rig.mesh, width=8192, height=16, supersample=4, occlusion=0.0)  # 32768 px wide
+    assert len(released) == 1
+
+
 # -- renderer internals ------------------------------------------------------------------------------
 def test_only_changed_vertex_blocks_are_uploaded(tiny):
     lib, rig, _ = tiny

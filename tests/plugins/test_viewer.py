@@ -195,7 +195,11 @@ def test_au_slider_moves_in_the_panel(driven):
 
 
 def test_screenshot_key_and_viewer_backend_write_pngs(driven):
-    from facs_engine_plugins.png import read_png
+    from PIL import Image
+
+    def read_png(path):
+        with Image.open(path) as im:
+            return np.asarray(im)
 
     out, _ = driven
     shot = read_png(out / "viewer_0000.png")
