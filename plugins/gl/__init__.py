@@ -7,8 +7,9 @@
 * :mod:`.occlusion` -- the per-vertex ambient-occlusion bake;
 * :mod:`.scene` -- :class:`SceneRenderer`, the renderer both back ends share;
 * :mod:`.context` -- headless contexts (EGL, OSMesa);
-* the viewer's window: :mod:`.window` (glfw), :mod:`.playback`, :mod:`.input`, :mod:`.panel`,
-  :mod:`.viewer` (the :class:`Viewer` that composes them).
+* the viewer: :mod:`.window` (a glfw window and its context), :mod:`.playback` (the timeline),
+  :mod:`.sliders` (the live pose as data), :mod:`.panel` (the side panel drawn in GL),
+  :mod:`.input` (keys and mouse), :mod:`.viewer` (the :class:`Viewer` that composes them).
 
 Nothing here imports moderngl or glfw at module import time; :func:`missing_packages` says whether
 the ``render`` extra is installed without importing it.
