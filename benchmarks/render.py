@@ -9,7 +9,8 @@ Frames are the shipped ``smile`` timeline (repeated or cut to ``--frames``).
 
 Stages, each in milliseconds per frame and as frames/s of that stage alone:
 
-* deform: ``Rig.solve`` + ``Rig.deform`` (the scheduler's work per frame);
+* deform: ``Rig.solve`` + ``Rig.deform`` per frame (an upper bound of the frame poser's work, which
+  solves only the key states and interpolates their coefficients);
 * normals: ``VertexNormals`` (the crease rule included), inside ``SceneRenderer.set_vertices``;
 * gl: upload of the changed blocks + draw + resolve + sRGB pass + readback (``glFinish``-bounded);
 * encode: PNG (zlib level 2, the back end's default) of the image on one core; with ``--mp4`` also the H.264 pipe.
@@ -112,7 +113,8 @@ def main() -> None:
     kinds = default_plugins().actuator_kinds()
     rig = Rig(lib.face(None), lib.action_units(), kinds)
     target = resolve_target("smile" if "smile" in lib.timelines else None, lib)
-    states = (target.states * (args.frames // max(len(target.states), 1) + 1))[: args.frames]
+    smile = list(target.plan)  # each frame's AU intensities
+    states = (smile * (args.frames // max(len(smile), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]
     meshes = [("default", rig)]
     if not args.skip_big:

@@ -14,10 +14,11 @@ def test_render_timeline_from_a_library_folder(tiny_library_dir, tmp_path, capsy
     code = main(["render", "wave", "--library", str(tiny_library_dir), "--face", "tiny", "--out", str(out), "--quiet"])
     assert code == 0, capsys.readouterr().err
     objs = sorted(out.glob("*.obj"))
-    assert len(objs) == 24
+    assert len(objs) == 1 + 12 + 6 + 6  # the start state at t = 0, then every segment's frames
     manifest = json.loads((out / "manifest.json").read_text())
-    assert manifest["fps"] == 24 and manifest["frame_count"] == 24
-    assert manifest["frames"][11]["intensities"] == {"AU1": 0.6, "AU4": 0.5}
+    assert manifest["fps"] == 24 and manifest["frame_count"] == 25
+    assert manifest["frames"][0]["time"] == 0.0 and manifest["frames"][0]["intensities"] == {}
+    assert manifest["frames"][12]["intensities"] == {"AU1": 0.6, "AU4": 0.5}
 
 
 def test_render_inline_aus_and_fps(tiny_library_dir, tmp_path, capsys):
@@ -33,7 +34,7 @@ def test_render_a_timeline_file(tiny_library_dir, tmp_path):
     out = tmp_path / "o"
     args = ["render", str(tl), "--library", str(tiny_library_dir), "--face", "tiny", "--out", str(out), "--fps", "12"]
     assert main(args + ["--quiet"]) == 0
-    assert len(list(out.glob("*.obj"))) == 3
+    assert len(list(out.glob("*.obj"))) == 1 + 3
 
 
 @pytest.mark.parametrize(
@@ -107,7 +108,7 @@ def test_same_inputs_give_byte_identical_files(tiny_library_dir, tmp_path):
         out = tmp_path / f"run{k}"
         assert main(["render", "wave", "--library", str(tiny_library_dir), "--face", "tiny", "--out", str(out), "--quiet"]) == 0
         runs.append({p.name: p.read_bytes() for p in sorted(out.iterdir()) if p.suffix in (".obj", ".mtl")})
-    assert runs[0] == runs[1] and len(runs[0]) == 25
+    assert runs[0] == runs[1] and len(runs[0]) == 25 + 1  # 25 frames and the MTL
 
 
 def test_subdivide_command_is_registered_through_the_hook(tmp_path, capsys):
@@ -125,4 +126,4 @@ def test_render_a_file_target_keeps_the_given_library(tiny_library, tmp_path):
     tl = tmp_path / "quick.yaml"
     tl.write_text("schema_version: 1\ntimeline: quick\nsegments:\n  - {to: grin, over: 0.25}\n")  # grin is in tiny only
     result = render(str(tl), out=tmp_path / "o", face="tiny", library=tiny_library, progress=False)
-    assert result.frames == 6
+    assert result.frames == 1 + 6

@@ -106,5 +106,5 @@ def test_smile_timeline_is_the_papers_fig5(lib):
     from facs_engine.scheduler import plan
 
     frames = plan(tl, lib)
-    assert len(frames) == 24
+    assert len(frames) == 1 + 24  # the neutral start at t = 0, then 24 frames to the smile
     assert frames[-1] == lib.expression_aus("happiness")

@@ -49,10 +49,10 @@ def plugins():
 def test_backend_registered_from_a_test_module_gets_every_frame(plugins, tiny_library, tmp_path):
     assert plugins.backends()["recorder"].source == "test module"
     result = render("wave", backend="recorder", out=tmp_path / "o", face="tiny", library=tiny_library, plugins=plugins)
-    assert result.frames == 12 + 6 + 6
-    assert [f.index for f in Recorder.seen] == list(range(24))
-    assert Recorder.events == [("start", 24), ("finish", None)]
-    assert Recorder.seen[11].intensities == {"AU1": 0.6, "AU4": 0.5}
+    assert result.frames == 1 + 12 + 6 + 6
+    assert [f.index for f in Recorder.seen] == list(range(25))
+    assert Recorder.events == [("start", 25), ("finish", None)]
+    assert Recorder.seen[12].intensities == {"AU1": 0.6, "AU4": 0.5}
 
 
 def test_finish_is_called_on_error(plugins, tiny_library, tmp_path):

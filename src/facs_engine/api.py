@@ -13,8 +13,10 @@ from .library import Library
 from .plugins import Plugins
 from .progress import Progress
 from .rig import Rig
-from .scheduler import Scheduler, State, plan
+from .plan import Plan, plan_timeline
+from .posing import FramePoser
 from .suggest import did_you_mean
+from .timebase import DEFAULT_FPS
 
 _PLUGINS: Plugins | None = None
 
@@ -42,12 +44,17 @@ def load_rig(face: str | None = None, library: Library | None = None, plugins: P
 
 @dataclass(frozen=True)
 class Target:
-    """What to render: a name, the AU intensities of every frame, and the fps."""
+    """What to render: a name, its frames (a plan of key states; frame 0 at t = 0), and the fps."""
 
     name: str
-    states: list[State]
+    plan: Plan
     fps: float
     kind: str  # "timeline", "expression" or "aus"
+
+    @property
+    def states(self) -> Plan:
+        """The old name of :attr:`plan` (a sequence of each frame's AU intensities)."""
+        return self.plan
 
 
 def resolve_target(target: str | None, library: Library, fps: float | None = None) -> Target:
@@ -56,23 +63,25 @@ def resolve_target(target: str | None, library: Library, fps: float | None = Non
     A timeline wins over an expression of the same name. (Files are added to the library by the caller.)
     """
     if target is None:
-        return Target("neutral", [{}], fps or 24.0, "expression")
+        return Target("neutral", Plan.still({}), fps or DEFAULT_FPS, "expression")
     if target in library.timelines:
         tl = library.timelines[target].model
         f = fps or tl.fps
-        return Target(target, plan(tl, library, f), f, "timeline")
+        return Target(target, plan_timeline(tl, library, f), f, "timeline")
     if target in library.expressions:
-        return Target(target, [library.expression_aus(target)], fps or 24.0, "expression")
+        return Target(target, Plan.still(library.expression_aus(target)), fps or DEFAULT_FPS, "expression")
     if looks_like_au_list(target):
         aus: dict[AURef, float] = parse_au_list(target)
         name = "_".join(str(k) for k in aus)
-        return Target(name, [aus], fps or 24.0, "aus")
+        return Target(name, Plan.still(aus), fps or DEFAULT_FPS, "aus")
     names = list(library.timelines) + list(library.expressions)
     raise FacsError(f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names))
 
 
 @dataclass
 class RenderResult:
+    """frames : frames delivered; out : the output folder, None for a back end that writes no files."""
+
     frames: int
     out: Path | None
     target: Target
@@ -119,14 +128,14 @@ def render(
     resolved = resolve_target(target, library, fps)
     rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
     # Every AU the frames use must be posable before the back end writes anything.
-    rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
+    rig.check_aus({ref for state in resolved.plan.key_states() for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
-    scheduler = Scheduler(rig, library)
-    info = scheduler.info(resolved.name, resolved.fps, len(resolved.states))
-    bar = Progress(len(resolved.states), f"{backend} {resolved.name}") if progress else None
+    poser = FramePoser(rig, library)
+    info = poser.info(resolved.name, resolved.fps, len(resolved.plan))
+    bar = Progress(len(resolved.plan), f"{backend} {resolved.name}") if progress else None
 
     def frames():
-        for k, frame in enumerate(scheduler.frames(resolved.states, resolved.fps)):
+        for k, frame in enumerate(poser.frames(resolved.plan, resolved.fps)):
             yield frame
             if bar:
                 bar.update(k + 1)
@@ -137,7 +146,9 @@ def render(
     finally:
         if bar:
             bar.close()
-    return RenderResult(count, out_path, resolved, scheduler.clamps.lines(rig, count))
+    # A back end that writes no files (the viewer, a printer) has no output folder to report.
+    written = out_path if cls.writes_files else None
+    return RenderResult(count, written, resolved, poser.clamps.lines(rig, count))
 
 
 def _name_in_file(library: Library, path: Path) -> str:

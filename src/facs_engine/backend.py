@@ -22,12 +22,14 @@ class Backend:
 
     Lifecycle: ``start(info)`` once, ``frame(frame)`` for every frame in order, then ``finish(error)``
     exactly once, also when a frame failed (``error`` is the exception, else None).
-    Subclasses set ``name``, ``description`` and ``Options`` (a pydantic model, extra="forbid").
+    Subclasses set ``name``, ``description`` and ``Options`` (a pydantic model, extra="forbid"), and
+    ``writes_files = False`` if they write nothing under ``out`` (then no output folder is reported).
     """
 
     name: ClassVar[str]
     description: ClassVar[str] = ""
     Options: ClassVar[type[BaseModel]] = NoOptions
+    writes_files: ClassVar[bool] = True
 
     def __init__(self, options: BaseModel, out: Path | None):
         self.options = options

@@ -9,6 +9,7 @@ from typing import Sequence
 
 from . import __version__  # noqa: F401
 from .errors import DataError, FacsError
+from .timebase import DEFAULT_FPS
 
 
 def _settings(pairs: Sequence[str]) -> dict[str, object]:
@@ -51,7 +52,7 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     r.add_argument("--face", help="face name or face file (default: the shipped default face)")
     r.add_argument("--backend", default="obj", help="output back end (see 'facs-engine backends'; default obj)")
     r.add_argument("--out", type=Path, help="output folder (default out/<target>)")
-    r.add_argument("--fps", type=_positive, help="frames per second (default: the timeline's, 24)")
+    r.add_argument("--fps", type=_positive, help=f"frames per second (default: the timeline's, else {DEFAULT_FPS:g})")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="back-end option")
     r.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
@@ -143,7 +144,8 @@ def _run(args, plugins) -> int:
         for w in result.warnings:
             print(f"facs-engine: warning: {w}", file=sys.stderr)
         if not args.quiet:
-            print(f"{result.frames} frame(s) of {result.target.name} -> {result.out}")
+            where = f" -> {result.out}" if result.out is not None else ""
+            print(f"{result.frames} frame(s) of {result.target.name}{where}")
         return 0
     if args.command == "validate":
         from .library import Library

@@ -1,18 +1,14 @@
 """Interpolation profiles of a transition (paper §3): linear per the paper, and ease-in-out.
 
-A transition over ``t`` seconds at ``fps`` makes ``N = round(t * fps)`` frames; frame ``k = 1..N`` sits at
-``C_now + s(k/N) * (C_end - C_now)``, which for the linear profile is the paper's
-``C_delta = (C_end - C_now) / (t * 24)`` per frame; the last frame is exactly ``C_end``.
+A transition over ``t`` seconds at ``fps`` makes ``N = round(t * fps)`` frames (:mod:`.timebase`);
+frame ``k = 1..N`` of it sits at ``C_now + s(k/N) * (C_end - C_now)``, which for the linear profile is
+the paper's ``C_delta = (C_end - C_now) / (t * 24)`` per frame at 24 fps; the last frame is exactly
+``C_end``. The C are the clamped muscle coefficients of the two key states (:mod:`.posing`).
 """
 
 from __future__ import annotations
 
 import numpy as np
-
-
-def frame_count(seconds: float, fps: float) -> int:
-    """Frames a change of ``seconds`` makes at ``fps`` (at least one)."""
-    return max(1, int(round(seconds * fps)))
 
 
 def linear(u: np.ndarray) -> np.ndarray:
@@ -32,3 +28,8 @@ def steps(n: int, ease: str = "linear") -> np.ndarray:
     s = PROFILES[ease](np.arange(1, n + 1) / n)
     s[-1] = 1.0
     return s
+
+
+def lerp(a, b, s: float):
+    """``a + s (b - a)``, written so that s = 0 gives exactly ``a`` and s = 1 exactly ``b``."""
+    return (1.0 - s) * a + s * b

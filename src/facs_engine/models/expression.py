@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import BeforeValidator, Discriminator, Field, StringConstraints, Tag, model_validator
 
 from ..intensity import parse_au_ref, parse_intensity
+from ..timebase import DEFAULT_FPS
 from .common import SCHEMA_VERSION, Strict
 
 #: A 0..1 intensity, given as a number or a FACS letter A-E.
@@ -55,7 +56,7 @@ Target = Annotated[
 
 
 class GoTo(Strict):
-    """Move from the current AU intensities to ``to`` over ``over`` seconds (round(over * fps) frames)."""
+    """Move from the current state to ``to`` over ``over`` seconds (round(over * fps) frames, the last on ``to``)."""
 
     to: Target
     over: float = Field(gt=0, description="seconds")
@@ -68,8 +69,9 @@ class Hold(Strict):
     hold: float = Field(gt=0, description="seconds")
 
 
-class Apex(Strict):
-    """A FACS event: onset to ``to``, hold at the apex, offset back to where it started."""
+class Event(Strict):
+    """A FACS event (the ``event:`` segment): onset to the ``event`` state, hold it for ``apex``
+    seconds, offset back to where it started."""
 
     event: Target = Field(description="the apex state")
     onset: float = Field(gt=0, description="seconds")
@@ -78,18 +80,22 @@ class Apex(Strict):
     ease: Ease = "ease_in_out"
 
 
+#: The old name of :class:`Event`, kept for call sites that still use it.
+Apex = Event
+
+
 def _segment_kind(v: object) -> str | None:
     if isinstance(v, dict):
-        for key, kind in (("to", "goto"), ("hold", "hold"), ("event", "apex")):
+        for key, kind in (("to", "goto"), ("hold", "hold"), ("event", "event")):
             if key in v:
                 return kind
         return None
-    return {GoTo: "goto", Hold: "hold", Apex: "apex"}.get(type(v))
+    return {GoTo: "goto", Hold: "hold", Event: "event"}.get(type(v))
 
 
-#: A segment is told apart by its first key: ``to`` (GoTo), ``hold`` (Hold) or ``event`` (Apex).
+#: A segment is told apart by its first key: ``to`` (GoTo), ``hold`` (Hold) or ``event`` (Event).
 Segment = Annotated[
-    Annotated[GoTo, Tag("goto")] | Annotated[Hold, Tag("hold")] | Annotated[Apex, Tag("apex")],
+    Annotated[GoTo, Tag("goto")] | Annotated[Hold, Tag("hold")] | Annotated[Event, Tag("event")],
     Discriminator(
         _segment_kind,
         custom_error_type="segment_kind",
@@ -104,7 +110,7 @@ class Timeline(Strict):
     schema_version: Literal[1] = SCHEMA_VERSION
     timeline: Name = Field(description="the timeline's name")
     description: str = ""
-    fps: float = Field(24.0, gt=0, le=1000, description="frames per second (the paper uses 24)")
+    fps: float = Field(DEFAULT_FPS, gt=0, le=1000, description="frames per second (the paper uses 24)")
     start: Target = Field(default_factory=dict, description="the state before the first segment; {} is neutral")
     segments: list[Segment] = Field(min_length=1)
 
