@@ -53,7 +53,7 @@ def test_event_returns_to_start(tiny_library):
 def test_plan_is_a_sequence_of_states():
     a, b = {AURef(1): 0.2}, {AURef(2): 0.4}
     p = Plan.of_states([a, b, {}])
-    assert len(p) == 3 and list(p) == [a, b, {}] and p[-2] == b
+    assert len(p) == 3 and list(p) == [a, b, {}] and p[-2] == b and p[1:] == [b, {}]
     assert p.key_states() == [a, a, b, b, {}, {}]
     with pytest.raises(IndexError):
         p[3]

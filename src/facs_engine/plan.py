@@ -82,7 +82,9 @@ class Plan(Sequence[State]):
     def __len__(self) -> int:
         return int(self._ends[-1]) if len(self._ends) else 0
 
-    def __getitem__(self, index: int) -> State:  # type: ignore[override]
+    def __getitem__(self, index):  # int -> State, slice -> list[State]
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
         n = len(self)
         if not -n <= index < n:
             raise IndexError(f"frame {index} of a {n}-frame plan")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,6 +21,9 @@ from .interpolation import lerp
 from .plan import Plan, State
 from .rig import Rig
 from .timebase import frame_time
+
+if TYPE_CHECKING:  # only the annotation: the library is handed on to back ends in SequenceInfo
+    from .library import Library
 
 
 @dataclass
@@ -83,7 +87,7 @@ def canonical(state: State) -> dict[str, float]:
 class FramePoser:
     """Poses the frames of plans on one rig and counts the clamps (``clamps``) over everything posed."""
 
-    def __init__(self, rig: Rig, library=None):
+    def __init__(self, rig: Rig, library: Library | None = None):
         self.rig = rig
         self.library = library
         self.clamps = ClampReport()
