@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from .atomic import write_atomic
 from .library import KIND_KEYS
 
 
@@ -26,8 +27,6 @@ def write_schemas(folder: str | Path) -> list[Path]:
     written = []
     for name, text in schemas().items():
         path = folder / name
-        tmp = path.with_name(f".{name}.tmp")
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(path)
+        write_atomic(path, text.encode("utf-8"))
         written.append(path)
     return written

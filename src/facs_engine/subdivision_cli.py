@@ -12,12 +12,11 @@ the same folder, then a rename); a bad range is a one-line error and writes noth
 from __future__ import annotations
 
 import json
-import os
 import re
-import tempfile
 from pathlib import Path
 from typing import Any
 
+from .atomic import write_atomic
 from .errors import FacsError
 from .hookspecs import hookimpl
 from .models.face import FaceRig, SubdivisionStep
@@ -199,17 +198,7 @@ def write_face_yaml(face: FaceRig, path: str | Path, header: list[str] | tuple[s
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise FacsError(f"{path}: cannot create folder {folder}: {exc.strerror}") from None
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    write_atomic(path, text.encode("utf-8"))  # mode 0o666 less the umask, like open()
     return path
 
 

@@ -9,13 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import facs_engine_plugins.atomic as atomic
+import facs_engine.atomic as atomic
 from facs_engine.backend import run_backend
 from facs_engine.errors import FacsError
 from facs_engine.face_mesh import build_face_mesh
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.normals import VertexNormals
-from facs_engine_plugins.atomic import write_atomic
 from facs_engine_plugins.obj_sequence import ObjSequence, format_int_lines, format_row_blocks, format_rows
 
 ACTUATORS = ("cheek_puller.L", "cheek_puller.R", "brow_midline")
@@ -311,29 +310,6 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
     assert m["complete"] is False
     assert m["frame_count"] == 1 and [f["file"] for f in m["frames"]] == ["frame_0000.obj"]
     assert "No space left on device" in m["error"]
-
-
-def test_write_atomic(tmp_path):
-    target = tmp_path / "x.bin"
-    assert write_atomic(target, b"hello") == 5
-    assert target.read_bytes() == b"hello"
-    assert write_atomic(target, [b"ab", bytearray(b"cd"), np.frombuffer(b"ef", np.uint8)], fsync=True) == 6
-    assert target.read_bytes() == b"abcdef"
-
-    def chunks():
-        yield b"partial"
-        raise RuntimeError("boom")
-
-    with pytest.raises(RuntimeError):
-        write_atomic(target, chunks())
-    assert target.read_bytes() == b"abcdef"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.bin"]
-
-    with pytest.raises(ValueError):
-        with atomic.atomic_writer(tmp_path / "y.bin") as f:
-            f.write(b"123")
-            raise ValueError
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.bin"]
 
 
 # -- re-runs --------------------------------------------------------------------------------------------
