@@ -29,7 +29,7 @@ import time
 from facs_engine.api import default_plugins, load_library, resolve_target
 from facs_engine.rig import Rig
 from facs_engine_plugins.gl_scene import SceneRenderer
-from facs_engine_plugins.png import encode_png
+from facs_engine.formats.png import encode_png
 
 
 def refined_rig(lib, levels: int) -> Rig:
