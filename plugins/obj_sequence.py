@@ -1,22 +1,24 @@
-"""The ``obj`` back end: one Wavefront OBJ file per frame, a shared MTL file and a JSON manifest.
+"""The ``obj`` back end: one Wavefront OBJ file per frame, a shared MTL, point caches and a JSON manifest.
 
 Output folder layout (``--out DIR``)::
 
-    DIR/<face>.mtl           materials (skin, sclera, iris, pupil, teeth), written once at start
-    DIR/<prefix>0000.obj     frame 0: v lines, vn lines, then the fixed face block (g / usemtl / f)
-    DIR/<prefix>0001.obj     ...
-    DIR/manifest.json        written at finish: frames written, their AU intensities, complete or not
+    DIR/<face>.mtl              materials (skin, sclera, iris, pupil, teeth), written once at start
+    DIR/<prefix>0000.obj        frame 0: v, vn, vt lines, then the fixed face block (o / g / usemtl / f)
+    DIR/<prefix>0001.obj        ...
+    DIR/<name>.<object>.pc2     with ``--set cache=pc2`` (or ``.mdd``): every frame of one object
+                                (skin, eyes, teeth), for Blender's Mesh Cache modifier on frame 0's objects
+    DIR/manifest.json           ``complete: true`` only once every file of the run is whole
 
-Everything that never changes between frames (the face block, the material names, the MTL file) is
-built once in ``start``; a frame only formats its vertex positions and normals. That formatting is
-vectorised: numbers become fixed-point integers (``rint(x * 10**precision)``), digits come from a
-4-digit lookup table, lines are laid out in a fixed-width byte grid and compacted with a boolean mask.
-A written number parses back (``float(text)``) to exactly ``np.round(x, precision)`` for float64 ``x``.
-Rows are formatted in cache-sized blocks, and (``threads`` > 1) the positions are formatted on a
-thread pool while the calling thread computes the normals; the file is written after all of it.
+The file formats are free functions in :mod:`facs_engine.formats` (``obj``, ``pc2``, ``mdd``); names,
+stale frames and temp files are :class:`facs_engine.frame_files.FrameFiles`' business. This module
+only orchestrates: what never changes between frames (face block, texture coordinates, MTL) is built
+once in ``start``; a frame formats its positions (on a thread pool) while this thread computes normals.
 
-Every file is written atomically (temporary file + rename), so a failed frame never leaves a
-truncated ``.obj``.
+Outputs never lie: before anything else is written, ``start`` replaces an earlier ``manifest.json`` by
+one saying ``complete: false`` and removes temp files that killed runs left; every file is written
+atomically (temporary file + rename); a cache is assembled under a temporary name and renamed at a
+successful finish, and only then is the manifest marked complete. A kill -9 at any moment leaves
+whole files and a manifest that tells the truth.
 """
 
 from __future__ import annotations
@@ -24,242 +26,124 @@ from __future__ import annotations
 import json
 import os
 import re
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from facs_engine.atomic import atomic_writer, temp_name, write_atomic
 from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
 from facs_engine.face_mesh import FaceMesh
+from facs_engine.formats import mdd, pc2
+from facs_engine.formats.obj import (
+    FaceRun,
+    check_finite,
+    face_block,
+    format_row_blocks,
+    format_rows_parallel,
+    gather,
+    mtl_text,
+    obj_name,
+)
 from facs_engine.frame import Frame, SequenceInfo
+from facs_engine.frame_files import FrameFiles
 from facs_engine.hookspecs import hookimpl
 from facs_engine.normals import VertexNormals
+from facs_engine.uv import skin_uv
 
-from .atomic import write_atomic
-from .materials import MATERIALS, OTHER_MATERIAL  # MTL: Kd, Ks, Ns; Ka is 0.2 * Kd, d (opacity) 1
+from .materials import MATERIALS, OTHER_MATERIAL  # MTL: Kd, Ks, Ns
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = "facs-engine obj sequence"
-MANIFEST_VERSION = 1
-
-#: Largest |x| * 10**precision written exactly (float64 integers are exact below 2**53).
-_MAX_SCALED = float(2**53)
-#: Below this many rows per thread, formatting stays on the calling thread.
-_MIN_ROWS_PER_THREAD = 20000
-#: Rows formatted at a time: the byte grids of a block stay in the CPU caches (about 2x faster).
-BLOCK_ROWS = 8192
-
-_POW10 = 10 ** np.arange(19, dtype=np.int64)
-#: _LUT4[k] = the four ASCII digits of k (0000..9999), viewed as one uint32 per entry.
-_LUT4 = (
-    np.stack([(np.arange(10000) // 10**k) % 10 for k in (3, 2, 1, 0)], axis=1).astype(np.uint8) + ord("0")
-)
-_LUT4_U32 = np.ascontiguousarray(_LUT4).view(np.uint32).ravel()
+MANIFEST_VERSION = 2
+#: metres per unit of the written files
+UNIT_SCALE = {"cm": 0.01, "m": 1.0}
+CACHE_EXTENSIONS = ("pc2", "mdd")
+_UNFINISHED = "the run writing this folder has not finished (or was killed)"
 
 
-
-# -- vectorised number formatting -------------------------------------------------------------------
-def _digits(n: np.ndarray, width: int) -> np.ndarray:
-    """(..., width) uint8 ASCII digits of non-negative int64 ``n`` (each < 10**width), zero-padded."""
-    flat = np.ascontiguousarray(n, dtype=np.int64).ravel()
-    groups = -(-width // 4)
-    packed = np.empty((flat.size, groups), dtype=np.uint32)
-    rest = flat
-    for g in range(groups - 1, 0, -1):
-        rest, low = np.divmod(rest, 10000)
-        packed[:, g] = _LUT4_U32[low]
-    packed[:, 0] = _LUT4_U32[rest]
-    chars = packed.view(np.uint8).reshape(flat.size, 4 * groups)[:, 4 * groups - width :]
-    return chars.reshape(n.shape + (width,))
-
-
-def _n_digits(value: int) -> int:
-    return len(str(int(value)))
-
-
-def _significant(n: np.ndarray, width: int) -> np.ndarray:
-    """(..., width) bool: which of ``_digits(n, width)``'s columns are not leading zeros (the last always is)."""
-    thresholds = _POW10[width - 1 :: -1].copy() if width else _POW10[:0].copy()
-    thresholds[-1] = 0
-    return n[..., None] >= thresholds
-
-
-def check_finite(values: np.ndarray, what: str) -> None:
-    """Raise FacsError if ``values`` holds NaN or infinity."""
-    bad = ~np.isfinite(values)
-    if bad.any():
-        rows = np.unique(np.nonzero(bad)[0])
-        first = ", ".join(str(int(r)) for r in rows[:5]) + (", ..." if len(rows) > 5 else "")
-        raise FacsError(f"{what}: {len(rows)} row(s) hold NaN or infinite values (rows {first})")
-
-
-def format_rows(prefix: bytes, values: np.ndarray, precision: int) -> np.ndarray:
-    """``prefix x y z\\n`` lines for (N, K) finite ``values``, fixed-point with ``precision`` decimals.
-
-    Returns a 1-D uint8 array of ASCII. Negative zero is written unsigned; the caller checks finiteness
-    (:func:`check_finite`). Raises FacsError if a value is too large to be written exactly.
-    """
-    x = np.asarray(values, dtype=np.float64)
-    if x.ndim != 2:
-        raise ValueError(f"expected a 2-D array, got shape {x.shape}")
-    rows, k = x.shape
-    if rows == 0:
-        return np.zeros(0, dtype=np.uint8)
-    p = int(precision)
-    scaled = np.rint(x * float(10**p))
-    peak = float(np.abs(scaled).max())
-    if not peak < _MAX_SCALED:
-        raise FacsError(f"a value of magnitude {peak / 10**p:g} is too large to write with {p} decimals")
-    s = scaled.astype(np.int64)
-    n = np.abs(s)
-    dint = _n_digits(int(peak) // 10**p)
-    width = dint + p
-    digits = _digits(n, width)  # (rows, k, width)
-
-    # One line is prefix, then per column ' ', sign, dint integer digits, '.', p fraction digits, then
-    # '\n'. Constant bytes come from a template row; digits and the keep-mask are filled column by
-    # column (long strided 1-D copies are fast in numpy, small inner dimensions are not).
-    fw = 3 + width
-    pw = len(prefix)
-    line_w = pw + k * fw + 1
-    template = np.zeros(line_w, dtype=np.uint8)
-    template[:pw] = np.frombuffer(prefix, dtype=np.uint8)
-    template[-1] = ord("\n")
-    for c in range(k):
-        b = pw + c * fw
-        template[b : b + 3] = (ord(" "), ord("-"), ord("0"))
-        template[b + 2 + dint] = ord(".")
-    grid = np.empty((rows, line_w), dtype=np.uint8)
-    keep = np.empty((rows, line_w), dtype=bool)
-    grid[:] = template
-    keep[:] = True
-    for c in range(k):
-        b = pw + c * fw
-        np.less(s[:, c], 0, out=keep[:, b + 1])
-        col = digits[:, c]
-        for j in range(dint):
-            grid[:, b + 2 + j] = col[:, j]
-        for j in range(p):
-            grid[:, b + 3 + dint + j] = col[:, dint + j]
-        for j in range(dint - 1):  # leading zeros of the integer part (its last digit always shows)
-            np.greater_equal(n[:, c], _POW10[p + dint - 1 - j], out=keep[:, b + 2 + j])
-    return grid[keep]
-
-
-def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: bytes = b"//") -> tuple[np.ndarray, np.ndarray]:
-    """``prefix a b c\\n`` lines of non-negative (N, K) ints; each int written ``repeat`` times joined by ``joiner``.
-
-    ``repeat=2, joiner=b"//"`` gives OBJ's ``f a//a b//b c//c``. Returns (1-D uint8 ASCII, (N+1,) line offsets).
-    """
-    ints = np.asarray(ints, dtype=np.int64)
-    rows, k = ints.shape
-    if ints.size and ints.min() < 0:
-        raise ValueError("format_int_lines writes non-negative integers only")
-    width = _n_digits(int(ints.max())) if ints.size else 1
-    digits = _digits(ints, width)
-    jw = len(joiner)
-    tw = width * repeat + jw * (repeat - 1)  # one token: a//a
-    fw = 1 + tw
-    pw = len(prefix)
-    line_w = pw + k * fw + 1
-    template = np.zeros(line_w, dtype=np.uint8)
-    template[:pw] = np.frombuffer(prefix, dtype=np.uint8)
-    template[-1] = ord("\n")
-    starts = []  # column of each int's first digit
-    for c in range(k):
-        pos = pw + c * fw
-        template[pos] = ord(" ")
-        pos += 1
-        for r in range(repeat):
-            if r:
-                template[pos : pos + jw] = np.frombuffer(joiner, dtype=np.uint8)
-                pos += jw
-            starts.append((c, pos))
-            pos += width
-    grid = np.empty((rows, line_w), dtype=np.uint8)
-    keep = np.empty((rows, line_w), dtype=bool)
-    grid[:] = template
-    keep[:] = True
-    for c, pos in starts:  # column by column: long 1-D copies (see format_rows)
-        col = digits[:, c]
-        for j in range(width):
-            grid[:, pos + j] = col[:, j]
-        for j in range(width - 1):
-            np.greater_equal(ints[:, c], _POW10[width - 1 - j], out=keep[:, pos + j])
-    offsets = np.zeros(rows + 1, dtype=np.int64)
-    np.cumsum(np.count_nonzero(keep, axis=1), out=offsets[1:])
-    return grid[keep], offsets
-
-
-def format_row_blocks(prefix: bytes, values: np.ndarray, precision: int, block_rows: int = 0) -> list[np.ndarray]:
-    """:func:`format_rows` over blocks of ``block_rows`` rows (cache-sized); the pieces, in order."""
-    block_rows = block_rows or BLOCK_ROWS
-    return [format_rows(prefix, values[a : a + block_rows], precision) for a in range(0, len(values), block_rows)]
-
-
-def format_int_line_blocks(
-    prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: bytes = b"//", block_rows: int = 0
-) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`format_int_lines` over cache-sized blocks of rows, joined: (ASCII, (N+1,) line offsets)."""
-    block_rows = block_rows or BLOCK_ROWS
-    if len(ints) <= block_rows:
-        return format_int_lines(prefix, ints, repeat, joiner)
-    parts = [format_int_lines(prefix, ints[a : a + block_rows], repeat, joiner) for a in range(0, len(ints), block_rows)]
-    return _join_lines(parts)
-
-
-def _join_lines(parts: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
-    texts = [t for t, _ in parts]
-    base = np.cumsum([0] + [len(t) for t in texts[:-1]])
-    offsets = np.concatenate([np.zeros(1, dtype=np.int64)] + [o[1:] + b for (_, o), b in zip(parts, base)])
-    return np.concatenate(texts), offsets
-
-
-# -- the back end ------------------------------------------------------------------------------------
 def _safe_name(text: str, fallback: str = "face") -> str:
     name = re.sub(r"[^A-Za-z0-9_.-]", "_", text).lstrip(".")
     return name or fallback
 
 
-def _mtl_name(name: str) -> str:
-    """A material name without white space (OBJ names end at the first blank)."""
-    return re.sub(r"\s", "_", name) or "default"
+class ObjOptions(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    normals: bool = Field(True, description="write per-vertex normals (vn) and v//vn face indices")
+    uv: bool = Field(True, description="write the skin's texture coordinates (vt): the lattice's (column, row)")
+    units: Literal["cm", "m"] = Field(
+        "cm", description="length unit of the files: cm (the engine's) or m (Blender and Unity assume metres)"
+    )
+    cache: Literal["none", "pc2", "mdd"] = Field(
+        "none", description="also write a point cache per object (skin, eyes, teeth) for Blender's Mesh Cache modifier"
+    )
+    precision: int = Field(5, ge=1, le=9, description="decimals of positions and normals")
+    prefix: str = Field(
+        "frame_",
+        pattern=r"^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*)?$",
+        description="file name prefix of the frames (letters, digits, '_', '-', '.')",
+    )
+    fsync: bool = Field(False, description="fsync every file (durable against power loss, slower)")
+    threads: int = Field(0, ge=0, le=64, description="formatting threads; 0 = one per CPU (at most 4), 1 = no threads")
+
+
+class _CacheBody:
+    """The frames of one object's point cache, streamed to a temporary file; the header goes on at the end."""
+
+    def __init__(self, path: Path, fmt: str, vertices: np.ndarray):
+        self.path, self.fmt, self.vertices = path, fmt, vertices
+        self.tmp = temp_name(path)
+        self.file: BinaryIO = open(self.tmp, "xb")
+        self.count = 0
+
+    def add(self, positions: np.ndarray) -> None:
+        p = positions[self.vertices]
+        self.file.write(pc2.pc2_frame(p) if self.fmt == "pc2" else mdd.mdd_frame(p))
+        self.count += 1
+
+    def commit(self, fps: float, fsync: bool) -> None:
+        """Header + frames, atomically at ``path``."""
+        self.file.close()
+        n = len(self.vertices)
+        if self.fmt == "pc2":
+            header = pc2.pc2_header(n, self.count, 0.0, 1.0)
+        else:
+            header = mdd.mdd_header(np.arange(self.count) / fps, n)
+        try:
+            with atomic_writer(self.path, fsync=fsync) as out, open(self.tmp, "rb") as body:
+                out.write(header)
+                while chunk := body.read(1 << 22):
+                    out.write(chunk)
+        finally:
+            self.tmp.unlink(missing_ok=True)
+
+    def discard(self) -> None:
+        self.file.close()
+        self.tmp.unlink(missing_ok=True)
 
 
 class ObjSequence(Backend):
-    """Wavefront OBJ sequence: ``<prefix>NNNN.obj`` per frame, ``<face>.mtl`` and ``manifest.json``."""
+    """Wavefront OBJ sequence: ``<prefix>NNNN.obj`` per frame, ``<face>.mtl``, caches and ``manifest.json``."""
 
     name = "obj"
-    description = "Wavefront OBJ file per frame (v, vn, groups skin/eyes/teeth), a shared MTL and manifest.json"
-
-    class Options(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-
-        normals: bool = Field(True, description="write per-vertex normals (vn) and v//vn face indices")
-        precision: int = Field(5, ge=1, le=9, description="decimals of positions and normals")
-        prefix: str = Field(
-            "frame_",
-            pattern=r"^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*)?$",
-            description="file name prefix of the frames (letters, digits, '_', '-', '.')",
-        )
-        fsync: bool = Field(False, description="fsync every file (durable against power loss, slower)")
-        threads: int = Field(
-            0, ge=0, le=64, description="formatting threads; 0 = one per CPU (at most 4), 1 = no threads"
-        )
-
-    options: Options
+    description = "Wavefront OBJ file per frame (objects skin/eyes/teeth, v, vn, vt), a shared MTL, PC2/MDD caches, manifest.json"
+    Options = ObjOptions
+    options: ObjOptions
 
     def __init__(self, options: BaseModel, out: Path | None):
         super().__init__(options, out)
         self._started = False
         self._pool: ThreadPoolExecutor | None = None
         self._written: list[dict[str, Any]] = []
+        self._caches: list[_CacheBody] = []
 
     # -- lifecycle ---------------------------------------------------------------------------------
     def start(self, info: SequenceInfo) -> None:
+        o = self.options
         if self.out is None:
             raise FacsError("backend obj: needs an output folder (--out DIR)")
         self.out = Path(self.out)
@@ -272,28 +156,48 @@ class ObjSequence(Backend):
         self.info = info
         mesh = info.mesh
         self._n_vertices = int(mesh.rest.shape[0])
-        self._width = max(4, len(str(max(info.frame_count - 1, 0))))
-        self._frame_re = re.compile(re.escape(self.options.prefix) + r"(\d+)\.obj")
+        self._scale = UNIT_SCALE[o.units] / UNIT_SCALE["cm"]  # the engine's positions are cm
+        self.files = FrameFiles(self.out, o.prefix, "obj", info.frame_count)
         self._written = []
         self.mtl_file = f"{_safe_name(info.face)}.mtl"
+        self._objects = _objects(mesh)
+        self._cache_names = {
+            obj: f"{_safe_name(info.name, 'sequence')}.{obj_name(obj)}" for obj in self._objects
+        }
 
-        threads = self.options.threads or min(4, os.cpu_count() or 1)
+        # First the truth: an earlier manifest must not vouch for this run's mix of files.
+        self._write_manifest(complete=False, error=_UNFINISHED)
+        cache_files = [f"{stem}.{ext}" for stem in self._cache_names.values() for ext in CACHE_EXTENSIONS]
+        self.files.remove_temp([MANIFEST, self.mtl_file, *cache_files])
+
+        threads = o.threads or min(4, os.cpu_count() or 1)
         self._threads = threads
         self._pool = ThreadPoolExecutor(threads, thread_name_prefix="obj-format") if threads > 1 else None
         try:
-            material_of = self._material_names(mesh)
+            material_of = _material_names(mesh)
             self._write_mtl(mesh, sorted(set(material_of.values())))
-            self._face_block = self._build_face_block(mesh, material_of)
+            order, runs = _face_runs(mesh, material_of, self._objects)
+            tris = np.asarray(mesh.triangles, dtype=np.int64)
+            if len(tris) and (tris.min() < 0 or tris.max() >= self._n_vertices):
+                raise FacsError("backend obj: the mesh has triangle indices outside its vertices")
+            n_uv = mesh.n_skin if o.uv else 0
+            self._face_block = face_block(tris[order], runs, normals=o.normals, n_uv=n_uv, pool=self._pool, threads=threads)
+            self._vt = b""
+            if o.uv:
+                uv = skin_uv(mesh).astype(np.float64)
+                uv[:, 1] = 1.0 - uv[:, 1]  # OBJ's v grows upward (skin_uv is in image convention)
+                self._vt = b"".join(p.tobytes() for p in format_row_blocks(b"vt", uv, 6))
             self._mtllib = f"mtllib {self.mtl_file}\n".encode()
             self._normals = (
-                VertexNormals(self._n_vertices, mesh.triangles, mesh.skin, info.creases)
-                if self.options.normals
-                else None
+                VertexNormals(self._n_vertices, mesh.triangles, mesh.skin, info.creases) if o.normals else None
             )
+            if o.cache != "none":
+                self._caches = [
+                    _CacheBody(self.out / f"{self._cache_names[obj]}.{o.cache}", o.cache, idx)
+                    for obj, idx in self._objects.items()
+                ]
         except BaseException:
-            if self._pool is not None:
-                self._pool.shutdown(wait=True, cancel_futures=True)
-                self._pool = None
+            self._close(ok=False)
             raise
         self._started = True
 
@@ -302,20 +206,21 @@ class ObjSequence(Backend):
         if v.shape != (self._n_vertices, 3):
             raise FacsError(f"frame {frame.index}: vertices have shape {v.shape}, the mesh needs ({self._n_vertices}, 3)")
         check_finite(v, f"frame {frame.index}: vertices")
-        # Positions are formatted on the pool while this thread computes the normals (numpy releases
-        # the GIL in the heavy loops); every result is in hand before the file is opened.
-        v_parts = self._format(b"v", v)
-        nrm_parts: list = []
+        p = self.options.precision
+        pos = v if self._scale == 1.0 else v.astype(np.float64) * self._scale
+        # Positions are formatted on the pool while this thread computes the normals; every result is
+        # in hand before the file is opened.
+        v_parts = format_rows_parallel(b"v", pos, p, self._pool, self._threads)
+        n_parts: list = []
         if self._normals is not None:
             nrm = self._normals(v)
             check_finite(nrm, f"frame {frame.index}: normals")
-            nrm_parts = self._format(b"vn", nrm)
-        chunks: list[Any] = [self._header(frame), self._mtllib]
-        for part in v_parts + nrm_parts:
-            chunks += _result(part)
-        chunks.append(self._face_block)
-        file = self.frame_file(frame.index)
+            n_parts = format_rows_parallel(b"vn", nrm, p, self._pool, self._threads)
+        chunks: list[Any] = [self._header(frame), self._mtllib, *gather(v_parts), *gather(n_parts), self._vt, self._face_block]
+        file = self.files.name(frame.index)
         write_atomic(self.out / file, chunks, fsync=self.options.fsync)
+        for cache in self._caches:
+            cache.add(pos)
         self._written.append(
             {
                 "index": int(frame.index),
@@ -330,142 +235,139 @@ class ObjSequence(Backend):
         if not self._started:
             return
         self._started = False
+        try:
+            caches = self._close(ok=error is None)
+        except BaseException as exc:
+            self._write_manifest(complete=False, error=str(exc) or type(exc).__name__)
+            raise
+        if error is None:
+            self.files.remove_stale(f["file"] for f in self._written)
+            self._remove_stale_caches(caches)
+        self._write_manifest(
+            complete=error is None, error=None if error is None else (str(error) or type(error).__name__), caches=caches
+        )
+
+    # -- helpers -----------------------------------------------------------------------------------
+    def _close(self, ok: bool) -> dict[str, str]:
+        """Stop the pool; commit the caches (``ok``) or discard them. Returns object -> cache file written."""
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
-        if error is None:
-            self._remove_stale()
-        info = self.info
+        caches, self._caches = self._caches, []
+        written: dict[str, str] = {}
+        try:
+            for obj, cache in zip(self._objects, caches):
+                if ok:
+                    cache.commit(self.info.fps, self.options.fsync)
+                    written[obj] = cache.path.name
+                else:
+                    cache.discard()
+        finally:
+            for cache in caches:
+                if not cache.file.closed:
+                    cache.discard()
+        return written
+
+    def _remove_stale_caches(self, written: dict[str, str]) -> None:
+        """A cache of this sequence that this run did not write (another format, cache=none) would lie."""
+        keep = set(written.values())
+        for stem in self._cache_names.values():
+            for ext in CACHE_EXTENSIONS:
+                path = self.out / f"{stem}.{ext}"
+                if path.name not in keep and path.is_file():
+                    path.unlink(missing_ok=True)
+
+    def _write_manifest(self, complete: bool, error: str | None, caches: dict[str, str] | None = None) -> None:
+        info, o = self.info, self.options
         manifest: dict[str, Any] = {
             "format": MANIFEST_FORMAT,
             "version": MANIFEST_VERSION,
             "name": info.name,
             "face": info.face,
             "fps": float(info.fps),
+            "units": o.units,
             "frame_count": len(self._written),
             "mtl": self.mtl_file,
-            "options": self.options.model_dump(),
+            "objects": {obj: int(len(idx)) for obj, idx in self._objects.items()},
+            "caches": caches or {},
+            "options": o.model_dump(),
             "actuators": list(info.actuators),
-            "complete": error is None,
+            "complete": complete,
             "frames": self._written,
         }
         if error is not None:
-            manifest["error"] = str(error) or type(error).__name__
+            manifest["error"] = error
         data = json.dumps(manifest, indent=1, allow_nan=False).encode() + b"\n"
-        write_atomic(self.out / MANIFEST, data, fsync=self.options.fsync)
-
-    # -- helpers -----------------------------------------------------------------------------------
-    def _format(self, prefix: bytes, values: np.ndarray) -> list:
-        """Formatted pieces of ``values`` in order: arrays, or (with a pool) futures of lists of arrays."""
-        p = self.options.precision
-        if self._pool is None or len(values) < _MIN_ROWS_PER_THREAD * 2:
-            return format_row_blocks(prefix, values, p)
-        bounds = np.linspace(0, len(values), self._threads + 1).astype(int)
-        return [self._pool.submit(format_row_blocks, prefix, values[a:b], p) for a, b in zip(bounds[:-1], bounds[1:])]
-
-    def _format_faces(self, ints: np.ndarray, repeat: int) -> tuple[np.ndarray, np.ndarray]:
-        """``format_int_lines(b"f", ...)`` in blocks, split over the pool for big meshes."""
-        if self._pool is None or len(ints) < _MIN_ROWS_PER_THREAD * 2:
-            return format_int_line_blocks(b"f", ints, repeat)
-        bounds = np.linspace(0, len(ints), self._threads + 1).astype(int)
-        futures = [self._pool.submit(format_int_line_blocks, b"f", ints[a:b], repeat) for a, b in zip(bounds[:-1], bounds[1:])]
-        return _join_lines([f.result() for f in futures])
+        write_atomic(self.out / MANIFEST, data, fsync=o.fsync)
 
     def frame_file(self, index: int) -> str:
         """File name of frame ``index``: the prefix and the index zero-padded to at least 4 digits."""
-        return f"{self.options.prefix}{index:0{self._width}d}.obj"
+        return self.files.name(index)
 
     def _header(self, frame: Frame) -> bytes:
         name = json.dumps(self.info.name)
-        return f"# facs-engine obj sequence {name} frame {frame.index} time {frame.time:.6f}\n".encode()
-
-    @staticmethod
-    def _material_names(mesh: FaceMesh) -> dict[tuple[str, str], str]:
-        """(part name, part material) -> MTL material name; irises of different colours get one each."""
-        colours = {tuple(c) for c in mesh.iris_colors.values()}
-        names: dict[tuple[str, str], str] = {}
-        for part in mesh.parts:
-            for mat, _, _ in part.materials:
-                if mat == "iris" and len(colours) > 1 and part.name in mesh.iris_colors:
-                    names[(part.name, mat)] = _mtl_name(f"iris_{part.name.replace('.', '_')}")
-                else:
-                    names[(part.name, mat)] = _mtl_name(mat)
-        return names
+        return (
+            f"# facs-engine obj sequence {name} frame {frame.index} time {frame.time:.6f} units {self.options.units}\n"
+        ).encode()
 
     def _write_mtl(self, mesh: FaceMesh, used: list[str]) -> None:
-        iris_by_part = {
-            _mtl_name(f"iris_{p.replace('.', '_')}"): tuple(c) for p, c in mesh.iris_colors.items()
-        }
+        iris_by_part = {obj_name(f"iris_{p.replace('.', '_')}"): tuple(c) for p, c in mesh.iris_colors.items()}
         iris = next(iter(mesh.iris_colors.values()), MATERIALS["iris"][0])
-        lines = [f"# facs-engine materials of face {json.dumps(self.info.face)}"]
+        materials = {}
         for mat in list(MATERIALS) + [m for m in used if m not in MATERIALS]:
             kd, ks, ns = MATERIALS.get(mat, OTHER_MATERIAL)
             if mat == "iris":
                 kd = tuple(iris)
             elif mat in iris_by_part:
                 kd, ks, ns = iris_by_part[mat], MATERIALS["iris"][1], MATERIALS["iris"][2]
-            lines += [
-                "",
-                f"newmtl {mat}",
-                "Ka " + " ".join(f"{0.2 * c:.4f}" for c in kd),
-                "Kd " + " ".join(f"{c:.4f}" for c in kd),
-                f"Ks {ks:.4f} {ks:.4f} {ks:.4f}",
-                f"Ns {ns:.1f}",
-                "d 1.0",
-                "illum 2",
-            ]
-        write_atomic(self.out / self.mtl_file, ("\n".join(lines) + "\n").encode(), fsync=self.options.fsync)
-
-    def _build_face_block(self, mesh: FaceMesh, material_of: dict[tuple[str, str], str]) -> bytes:
-        """All ``g`` / ``usemtl`` / ``f`` lines, in triangle order; a statement only where its value changes."""
-        tris = np.asarray(mesh.triangles, dtype=np.int64)
-        t = len(tris)
-        if t == 0:
-            return b""
-        if tris.min() < 0 or tris.max() >= self._n_vertices:
-            raise FacsError("backend obj: the mesh has triangle indices outside its vertices")
-        # Label every triangle with (group, material); uncovered triangles keep a default label.
-        labels: list[tuple[str, str]] = [("default", "default")]
-        label_of = np.zeros(t, dtype=np.int64)
-        for part in mesh.parts:
-            a, b = part.triangles
-            default = {"skin": "skin", "teeth": "teeth", "eyes": "sclera"}.get(part.group, part.group)
-            labels.append((part.group, _mtl_name(default)))
-            label_of[a:b] = len(labels) - 1
-            for mat, ma, mb in part.materials:
-                labels.append((part.group, material_of[(part.name, mat)]))
-                label_of[ma:mb] = len(labels) - 1
-        lab = np.asarray([f"{g}\0{m}" for g, m in labels])[label_of]
-        starts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]])
-        ends = np.r_[starts[1:], t]
-
-        text, offsets = self._format_faces(tris + 1, repeat=2 if self.options.normals else 1)
-        out: list[bytes] = []
-        group = material = None
-        for a, b in zip(starts, ends):
-            g, m = str(lab[a]).split("\0")
-            if g != group:
-                out.append(f"g {_mtl_name(g)}\n".encode())
-                group, material = g, None
-            if m != material:
-                out.append(f"usemtl {m}\n".encode())
-                material = m
-            out.append(text[offsets[a] : offsets[b]].tobytes())
-        return b"".join(out)
-
-    def _remove_stale(self) -> None:
-        """Delete ``<prefix><digits>.obj`` files of earlier runs that this run did not write."""
-        keep = {f["file"] for f in self._written}
-        for path in self.out.iterdir():
-            if path.name not in keep and self._frame_re.fullmatch(path.name) and path.is_file():
-                try:
-                    path.unlink()
-                except FileNotFoundError:
-                    pass
+            materials[mat] = (kd, ks, ns)
+        text = mtl_text(materials, f"facs-engine materials of face {json.dumps(self.info.face)}")
+        write_atomic(self.out / self.mtl_file, text.encode(), fsync=self.options.fsync)
 
 
-def _result(part) -> list:
-    return part.result() if isinstance(part, Future) else [part]
+# -- the mesh's objects, groups and materials ----------------------------------------------------------
+def _objects(mesh: FaceMesh) -> dict[str, np.ndarray]:
+    """OBJ object (a part's group: skin, eyes, teeth) -> its vertex indices, ascending (as Blender orders them)."""
+    ranges: dict[str, list[np.ndarray]] = {}
+    for part in mesh.parts:
+        ranges.setdefault(part.group, []).append(np.arange(*part.vertices))
+    return {g: np.sort(np.concatenate(r)) for g, r in ranges.items()}
+
+
+def _material_names(mesh: FaceMesh) -> dict[tuple[str, str], str]:
+    """(part name, part material) -> MTL material name; irises of different colours get one each."""
+    colours = {tuple(c) for c in mesh.iris_colors.values()}
+    names: dict[tuple[str, str], str] = {}
+    for part in mesh.parts:
+        for mat, _, _ in part.materials:
+            if mat == "iris" and len(colours) > 1 and part.name in mesh.iris_colors:
+                names[(part.name, mat)] = obj_name(f"iris_{part.name.replace('.', '_')}")
+            else:
+                names[(part.name, mat)] = obj_name(mat)
+    return names
+
+
+def _face_runs(mesh: FaceMesh, material_of: dict[tuple[str, str], str], objects) -> tuple[np.ndarray, list[FaceRun]]:
+    """Triangle order (each object's triangles together, otherwise the mesh's order) and its runs."""
+    t = len(mesh.triangles)
+    labels: list[tuple[str, str]] = [("default", "default")]  # (group, material); uncovered triangles
+    label_of = np.zeros(t, dtype=np.int64)
+    for part in mesh.parts:
+        a, b = part.triangles
+        default = {"skin": "skin", "teeth": "teeth", "eyes": "sclera"}.get(part.group, part.group)
+        labels.append((part.group, obj_name(default)))
+        label_of[a:b] = len(labels) - 1
+        for mat, ma, mb in part.materials:
+            labels.append((part.group, material_of[(part.name, mat)]))
+            label_of[ma:mb] = len(labels) - 1
+    rank = {g: k for k, g in enumerate(["default", *objects])}
+    group_rank = np.asarray([rank[g] if g in rank else 0 for g, _ in labels])[label_of]
+    order = np.argsort(group_rank, kind="stable")
+    lab = label_of[order]
+    starts = np.flatnonzero(np.r_[True, lab[1:] != lab[:-1]]) if t else np.zeros(0, int)
+    ends = np.r_[starts[1:], t]
+    runs = [FaceRun(int(a), int(b), labels[lab[a]][0], labels[lab[a]][0], labels[lab[a]][1]) for a, b in zip(starts, ends)]
+    return order, runs
 
 
 @hookimpl

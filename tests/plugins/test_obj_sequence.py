@@ -15,7 +15,8 @@ from facs_engine.errors import FacsError
 from facs_engine.face_mesh import build_face_mesh
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.normals import VertexNormals
-from facs_engine_plugins.obj_sequence import ObjSequence, format_int_lines, format_row_blocks, format_rows
+from facs_engine.formats.obj import format_int_lines, format_row_blocks, format_rows
+from facs_engine_plugins.obj_sequence import ObjSequence
 
 ACTUATORS = ("cheek_puller.L", "cheek_puller.R", "brow_midline")
 
@@ -53,9 +54,10 @@ def run(out: Path, mesh, frames, frame_count=None, **options) -> ObjSequence:
 
 
 def parse_obj(path: Path) -> dict:
-    """A small strict OBJ reader: v, vn, f (v//vn or v), g, usemtl, mtllib, comments."""
-    out = {"v": [], "vn": [], "f": [], "groups": [], "usemtl": [], "mtllib": [], "f_group": [], "f_mtl": []}
-    group = mtl = None
+    """A small strict OBJ reader: v, vn, vt, f (v/vt/vn, v//vn, v/vt or v), o, g, usemtl, mtllib, comments."""
+    out = {"v": [], "vn": [], "vt": [], "f": [], "objects": [], "groups": [], "usemtl": [], "mtllib": [],
+           "f_object": [], "f_group": [], "f_mtl": []}
+    obj = group = mtl = None
     for line in path.read_text().splitlines():
         if not line or line.startswith("#"):
             continue
@@ -64,10 +66,17 @@ def parse_obj(path: Path) -> dict:
         if key in ("v", "vn"):
             assert len(rest) == 3
             out[key].append([float(x) for x in rest])
+        elif key == "vt":
+            assert len(rest) == 2
+            out[key].append([float(x) for x in rest])
         elif key == "f":
             out["f"].append(rest)
+            out["f_object"].append(obj)
             out["f_group"].append(group)
             out["f_mtl"].append(mtl)
+        elif key == "o":
+            obj = rest[0]
+            out["objects"].append(obj)
         elif key == "g":
             group = rest[0]
             out["groups"].append(group)
@@ -110,12 +119,28 @@ def test_obj_content(tmp_path, mesh):
     assert obj["mtllib"] == ["tiny.mtl"]
     assert len(obj["v"]) == nv and len(obj["vn"]) == nv and len(obj["f"]) == nt
 
-    # f lines: v//vn, 1-based, in range, the mesh's triangles in order.
-    idx = np.array([[tok.split("//") for tok in f] for f in obj["f"]], dtype=np.int64)
+    # f lines: v/vt/vn on the skin (vt index = vertex index), v//vn elsewhere; 1-based; the mesh's triangles in order.
+    ns = mesh.n_skin
+    toks = [[tok.split("/") for tok in f] for f in obj["f"]]
+    idx = np.array([[[int(t[0]), int(t[-1])] for t in f] for f in toks], dtype=np.int64)
     assert idx.shape == (nt, 3, 2)
     assert (idx[..., 0] == idx[..., 1]).all()
     assert idx.min() >= 1 and idx.max() <= nv
     np.testing.assert_array_equal(idx[..., 0] - 1, mesh.triangles)
+    skin_faces = (mesh.triangles < ns).all(axis=1)
+    for f, is_skin in zip(toks, skin_faces):
+        assert all(t[1] == (t[0] if is_skin else "") for t in f)
+
+    # vt: the skin's lattice (col, row) from skin_uv, v flipped to OBJ's upward convention.
+    from facs_engine.uv import skin_uv
+
+    uv = skin_uv(mesh).astype(np.float64)
+    assert len(obj["vt"]) == ns
+    np.testing.assert_allclose(np.array(obj["vt"]), np.c_[uv[:, 0], 1 - uv[:, 1]], atol=1e-6)
+
+    # Objects: one `o` per part group, so Blender splits skin / eyes / teeth by default.
+    assert obj["objects"] == ["skin", "eyes"]
+    assert obj["f_object"] == obj["f_group"]
 
     # Groups: one per Part.group, in mesh order; the tiny face has skin and eyes but no teeth.
     assert obj["groups"] == ["skin", "eyes"]
@@ -148,14 +173,14 @@ def test_without_normals(tmp_path, mesh):
     run(tmp_path, mesh, make_frames(mesh, 1), normals=False)
     obj = parse_obj(tmp_path / "frame_0000.obj")
     assert obj["vn"] == []
-    idx = np.array(obj["f"], dtype=np.int64)
+    idx = np.array([[tok.split("/")[0] for tok in f] for f in obj["f"]], dtype=np.int64)
     np.testing.assert_array_equal(idx - 1, mesh.triangles)
 
 
 def test_threads_give_identical_files(tmp_path, mesh, monkeypatch):
-    import facs_engine_plugins.obj_sequence as mod
+    import facs_engine.formats.obj as mod
 
-    monkeypatch.setattr(mod, "_MIN_ROWS_PER_THREAD", 10)  # the tiny face would stay single-threaded
+    monkeypatch.setattr(mod, "MIN_ROWS_PER_THREAD", 10)  # the tiny face would stay single-threaded
     monkeypatch.setattr(mod, "BLOCK_ROWS", 100)
     frames = make_frames(mesh, 2)
     run(tmp_path / "one", mesh, frames, threads=1)
@@ -195,7 +220,7 @@ def test_manifest(tmp_path, mesh):
     frames = make_frames(mesh, 3)
     run(tmp_path, mesh, frames)
     m = json.loads((tmp_path / "manifest.json").read_text())
-    assert m["format"] == "facs-engine obj sequence" and m["version"] == 1
+    assert m["format"] == "facs-engine obj sequence" and m["version"] == 2
     assert m["name"] == "smile test" and m["face"] == "tiny"
     assert m["fps"] == 24.0 and m["frame_count"] == 3
     assert m["complete"] is True and "error" not in m
@@ -290,7 +315,7 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
 
     def failing(f, chunks):
         calls["n"] += 1
-        if calls["n"] == 3:  # MTL, frame 0, then frame 1: write some bytes, then the disk "fills up"
+        if calls["n"] == 4:  # manifest (complete: false), MTL, frame 0, then frame 1: some bytes, then the disk "fills up"
             f.write(b"v 1.0 2.0 3.0\n")
             f.flush()
             raise OSError(28, "No space left on device")
