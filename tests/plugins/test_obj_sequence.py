@@ -363,13 +363,88 @@ def test_failed_run_keeps_other_frames(tmp_path, mesh):
     assert m["complete"] is False and m["error"] == "scheduler broke" and m["frame_count"] == 1
 
 
+# -- units and point caches ---------------------------------------------------------------------------
+def test_units_m_scales_positions_not_normals(tmp_path, mesh):
+    frames = make_frames(mesh, 1)
+    run(tmp_path / "cm", mesh, frames, precision=7)
+    run(tmp_path / "m", mesh, frames, units="m", precision=7)
+    cm, m = parse_obj(tmp_path / "cm" / "frame_0000.obj"), parse_obj(tmp_path / "m" / "frame_0000.obj")
+    np.testing.assert_array_equal(np.array(m["v"]), np.round(frames[0].vertices.astype(np.float64) * 0.01, 7))
+    assert m["vn"] == cm["vn"] and m["f"] == cm["f"]
+    manifest = json.loads((tmp_path / "m" / "manifest.json").read_text())
+    assert manifest["units"] == "m"
+    assert "units m" in (tmp_path / "m" / "frame_0000.obj").read_text().splitlines()[0]
+
+
+@pytest.mark.parametrize("fmt", ["pc2", "mdd"])
+def test_point_cache_per_object(tmp_path, mesh, fmt):
+    from facs_engine.formats.mdd import read_mdd
+    from facs_engine.formats.pc2 import read_pc2
+
+    frames = make_frames(mesh, 4)
+    run(tmp_path, mesh, frames, cache=fmt, units="m")
+    m = json.loads((tmp_path / "manifest.json").read_text())
+    assert m["complete"] is True
+    assert m["caches"] == {"skin": f"smile_test.skin.{fmt}", "eyes": f"smile_test.eyes.{fmt}"}
+    assert m["objects"] == {"skin": mesh.n_skin, "eyes": len(mesh.rest) - mesh.n_skin}
+    all_v = np.stack([f.vertices.astype(np.float64) * 0.01 for f in frames]).astype(np.float32)
+    for obj, rows in (("skin", slice(0, mesh.n_skin)), ("eyes", slice(mesh.n_skin, None))):
+        path = tmp_path / m["caches"][obj]
+        if fmt == "pc2":
+            got, start, rate = read_pc2(path)
+            assert (start, rate) == (0.0, 1.0)
+        else:
+            got, times = read_mdd(path)
+            np.testing.assert_allclose(times, [f.time for f in frames], rtol=1e-6)
+        np.testing.assert_array_equal(got, all_v[:, rows])
+        # Frame 0 of the cache is frame 0's OBJ object, vertex for vertex.
+        np.testing.assert_allclose(got[0], np.array(parse_obj(tmp_path / "frame_0000.obj")["v"])[rows], atol=1e-5)
+    assert not [p for p in tmp_path.iterdir() if atomic.is_temp_name(p.name)]
+
+    # A re-run without a cache (or with the other format) removes the caches it did not write.
+    run(tmp_path, mesh, frames)
+    assert not list(tmp_path.glob("*.pc2")) + list(tmp_path.glob("*.mdd"))
+
+
+def test_failed_run_writes_no_cache(tmp_path, mesh):
+    def frames():
+        yield from make_frames(mesh, 2)
+        raise RuntimeError("scheduler broke")
+
+    with pytest.raises(RuntimeError):
+        run(tmp_path, mesh, frames(), frame_count=4, cache="pc2")
+    assert not list(tmp_path.glob("*.pc2"))
+    assert not [p for p in tmp_path.iterdir() if atomic.is_temp_name(p.name)]
+    assert json.loads((tmp_path / "manifest.json").read_text())["caches"] == {}
+
+
+# -- outputs that never lie ---------------------------------------------------------------------------
+def test_start_invalidates_the_old_manifest_and_removes_killed_runs_temp_files(tmp_path, mesh):
+    run(tmp_path, mesh, make_frames(mesh, 3))
+    assert json.loads((tmp_path / "manifest.json").read_text())["complete"] is True
+    leftovers = [atomic.temp_name(tmp_path / n) for n in ("frame_0001.obj", "manifest.json", "tiny.mtl", "smile_test.skin.pc2")]
+    for p in leftovers:
+        p.write_bytes(b"half a file")
+    other = atomic.temp_name(tmp_path / "notes.txt")
+    other.write_bytes(b"not ours")
+
+    b = backend(tmp_path)
+    b.start(make_info(mesh, 3))
+    m = json.loads((tmp_path / "manifest.json").read_text())  # as a kill right after start would leave it
+    assert m["complete"] is False and m["frames"] == [] and "not finished" in m["error"]
+    assert not any(p.exists() for p in leftovers) and other.exists()
+    b.finish(None)
+
+
 # -- options and registration -------------------------------------------------------------------------
 def test_unknown_option_is_a_user_error():
     with pytest.raises(FacsError, match="bogus: unknown option"):
         ObjSequence.parse_options({"bogus": 1})
 
 
-@pytest.mark.parametrize("settings", [{"precision": 0}, {"precision": 10}, {"prefix": "../x"}, {"prefix": "a/b"}])
+@pytest.mark.parametrize(
+    "settings", [{"precision": 0}, {"precision": 10}, {"prefix": "../x"}, {"prefix": "a/b"}, {"units": "mm"}, {"cache": "abc"}]
+)
 def test_bad_option_values(settings):
     with pytest.raises(FacsError, match="backend obj"):
         ObjSequence.parse_options(settings)
@@ -378,6 +453,7 @@ def test_bad_option_values(settings):
 def test_options_defaults():
     opts = ObjSequence.parse_options({})
     assert (opts.normals, opts.precision, opts.prefix, opts.fsync, opts.threads) == (True, 5, "frame_", False, 0)
+    assert (opts.uv, opts.units, opts.cache) == (True, "cm", "none")
 
 
 def test_needs_output_folder(mesh):
