@@ -156,7 +156,7 @@ class ObjSequence(Backend):
         self.info = info
         mesh = info.mesh
         self._n_vertices = int(mesh.rest.shape[0])
-        self._scale = UNIT_SCALE[o.units] / UNIT_SCALE["cm"]  # the engine's positions are cm
+        self._scale = UNIT_SCALE["cm"] / UNIT_SCALE[o.units]  # the engine's positions are cm
         self.files = FrameFiles(self.out, o.prefix, "obj", info.frame_count)
         self._written = []
         self.mtl_file = f"{_safe_name(info.face)}.mtl"
@@ -167,8 +167,8 @@ class ObjSequence(Backend):
 
         # First the truth: an earlier manifest must not vouch for this run's mix of files.
         self._write_manifest(complete=False, error=_UNFINISHED)
-        cache_files = [f"{stem}.{ext}" for stem in self._cache_names.values() for ext in CACHE_EXTENSIONS]
-        self.files.remove_temp([MANIFEST, self.mtl_file, *cache_files])
+        # Temp files of killed runs: also those of other sequences' caches and other faces' MTLs here.
+        self.files.remove_temp([MANIFEST, "*.mtl", *(f"*.{ext}" for ext in CACHE_EXTENSIONS)])
 
         threads = o.threads or min(4, os.cpu_count() or 1)
         self._threads = threads

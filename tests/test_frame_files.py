@@ -18,12 +18,12 @@ def test_remove_stale_and_temp(tmp_path):
     files = FrameFiles(tmp_path, "f", "obj", 3)
     for name in ("f0000.obj", "f0001.obj", "f00009.obj", "g0001.obj", "f_notes.txt", "manifest.json"):
         (tmp_path / name).write_text("x")
-    stray = [temp_name(tmp_path / "f0001.obj"), temp_name(tmp_path / "manifest.json"), temp_name(tmp_path / "g0001.obj")]
+    stray = [temp_name(tmp_path / n) for n in ("f0001.obj", "manifest.json", "old.skin.pc2", "g0001.obj", "x.pc2.txt")]
     for p in stray:
         p.write_text("half")
-    removed = files.remove_temp(["manifest.json"])
-    assert sorted(p.name for p in removed) == sorted(p.name for p in stray[:2])
-    assert stray[2].exists()  # not a file this sequence writes
+    removed = files.remove_temp(["manifest.json", "*.pc2"])
+    assert sorted(p.name for p in removed) == sorted(p.name for p in stray[:3])
+    assert stray[3].exists() and stray[4].exists()  # not files this sequence writes
     files.remove_stale(["f0000.obj"])
     assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith(".")) == [
         "f0000.obj", "f_notes.txt", "g0001.obj", "manifest.json"]

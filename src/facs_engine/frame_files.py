@@ -8,6 +8,7 @@ names sort in frame order. Temporary files are those of :func:`facs_engine.atomi
 
 from __future__ import annotations
 
+import fnmatch
 import re
 from pathlib import Path
 from typing import Iterable
@@ -21,9 +22,13 @@ def frame_width(frame_count: int) -> int:
     return max(4, len(str(max(int(frame_count) - 1, 0))))
 
 
-def temp_pattern(name: str) -> re.Pattern[str]:
-    """Matches the temporary files :func:`facs_engine.atomic.temp_name` makes for file ``name``."""
-    return re.compile(r"\." + re.escape(name) + _TEMP_SUFFIX)
+_TEMP = re.compile(r"\.(?P<target>.+)" + _TEMP_SUFFIX)
+
+
+def temp_target(name: str) -> str | None:
+    """The file a temporary file of :func:`facs_engine.atomic.temp_name` was for, or None if ``name`` is not one."""
+    m = _TEMP.fullmatch(name)
+    return m.group("target") if m else None
 
 
 class FrameFiles:
@@ -55,13 +60,19 @@ class FrameFiles:
         """Whether ``name`` is a frame file of this kind (any padding of 4 or more digits)."""
         return self._frame.fullmatch(name) is not None
 
-    def remove_temp(self, extra_names: Iterable[str] = ()) -> list[Path]:
-        """Delete temp files of frames (and of the files ``extra_names``) left by killed runs; the paths removed.
-
-        Call it at the start of a run, before anything is written.
+    def remove_temp(self, extra: Iterable[str] = ()) -> list[Path]:
+        """Delete temp files of frames, and of files matching the glob patterns ``extra`` (``"manifest.json"``,
+        ``"*.pc2"``), that killed runs left; the paths removed. Call it at the start of a run, before writing.
         """
-        extra = [temp_pattern(n) for n in extra_names]
-        return self._remove(lambda n: self._temp.fullmatch(n) is not None or any(p.fullmatch(n) for p in extra))
+        extra = list(extra)
+
+        def doomed(name: str) -> bool:
+            if self._temp.fullmatch(name):
+                return True
+            target = temp_target(name)
+            return target is not None and any(fnmatch.fnmatchcase(target, g) for g in extra)
+
+        return self._remove(doomed)
 
     def remove_stale(self, keep: Iterable[str]) -> list[Path]:
         """Delete frame files that this run did not write (names not in ``keep``); the paths removed.
