@@ -188,7 +188,7 @@ def main(argv: list[str] | None = None) -> None:
     t_pre, b_pre = best_of(args.repeats, run_naive_pre)
 
     # Formatting alone (no file system, no normals): the v lines of one frame.
-    from facs_engine_plugins.obj_sequence import format_row_blocks, format_rows
+    from facs_engine.formats.obj import format_row_blocks, format_rows
 
     v = frames[0].vertices
     t_fmt = min(_timed(lambda: format_row_blocks(b"v", v, p)) for _ in range(max(5, args.repeats)))
