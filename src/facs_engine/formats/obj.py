@@ -74,6 +74,21 @@ def _significant(n: np.ndarray, width: int) -> np.ndarray:
     return n[..., None] >= thresholds
 
 
+def _template(prefix: bytes, line_w: int) -> np.ndarray:
+    """(line_w,) uint8: a line's constant bytes so far: the prefix and the newline."""
+    template = np.zeros(line_w, dtype=np.uint8)
+    template[: len(prefix)] = np.frombuffer(prefix, dtype=np.uint8)
+    template[-1] = ord("\n")
+    return template
+
+
+def _grid(template: np.ndarray, rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, W) uint8 lines filled with ``template``, and the (rows, W) keep-mask, all True."""
+    grid = np.empty((rows, len(template)), dtype=np.uint8)
+    grid[:] = template
+    return grid, np.ones((rows, len(template)), dtype=bool)
+
+
 def check_finite(values: np.ndarray, what: str) -> None:
     """Raise FacsError if ``values`` holds NaN or infinity."""
     bad = ~np.isfinite(values)
@@ -112,17 +127,12 @@ def format_rows(prefix: bytes, values: np.ndarray, precision: int) -> np.ndarray
     fw = 3 + width
     pw = len(prefix)
     line_w = pw + k * fw + 1
-    template = np.zeros(line_w, dtype=np.uint8)
-    template[:pw] = np.frombuffer(prefix, dtype=np.uint8)
-    template[-1] = ord("\n")
+    template = _template(prefix, line_w)
     for c in range(k):
         b = pw + c * fw
         template[b : b + 3] = (ord(" "), ord("-"), ord("0"))
         template[b + 2 + dint] = ord(".")
-    grid = np.empty((rows, line_w), dtype=np.uint8)
-    keep = np.empty((rows, line_w), dtype=bool)
-    grid[:] = template
-    keep[:] = True
+    grid, keep = _grid(template, rows)
     for c in range(k):
         b = pw + c * fw
         np.less(s[:, c], 0, out=keep[:, b + 1])
@@ -152,9 +162,7 @@ def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: b
     fw = 1 + tw
     pw = len(prefix)
     line_w = pw + k * fw + 1
-    template = np.zeros(line_w, dtype=np.uint8)
-    template[:pw] = np.frombuffer(prefix, dtype=np.uint8)
-    template[-1] = ord("\n")
+    template = _template(prefix, line_w)
     starts = []  # column of each int's first digit
     for c in range(k):
         pos = pw + c * fw
@@ -166,10 +174,7 @@ def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: b
                 pos += jw
             starts.append((c, pos))
             pos += width
-    grid = np.empty((rows, line_w), dtype=np.uint8)
-    keep = np.empty((rows, line_w), dtype=bool)
-    grid[:] = template
-    keep[:] = True
+    grid, keep = _grid(template, rows)
     for c, pos in starts:  # column by column: long 1-D copies (see format_rows)
         col = digits[:, c]
         for j in range(width):
