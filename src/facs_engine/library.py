@@ -100,6 +100,8 @@ class Library:
         if not isinstance(tree, dict):
             raise DataError.single(path, "expected a mapping with one of the keys face, au, expression or timeline")
         kinds = [k for k in KIND_KEYS if k in tree]
+        if not kinds and "mapping" in tree:  # a name table (mappings/), read by facs_engine.mappings
+            return
         if len(kinds) != 1:
             what = "none" if not kinds else ", ".join(kinds)
             raise DataError.single(
