@@ -6,11 +6,11 @@
     >>> fe.render("smile", backend="obj", out="out/smile")
 """
 
-from .api import load_library, load_rig, render, resolve_target
+from .api import load_library, load_rig, read_table, render, resolve_target
 from .errors import DataError, FacsError
 from .library import Library
 from .rig import Pose, Rig
 
 __version__ = "0.1.0"
 
-__all__ = ["load_library", "load_rig", "render", "resolve_target", "DataError", "FacsError", "Library", "Pose", "Rig"]
+__all__ = ["load_library", "load_rig", "read_table", "render", "resolve_target", "DataError", "FacsError", "Library", "Pose", "Rig"]

@@ -47,7 +47,8 @@ class Target:
     name: str
     states: list[State]
     fps: float
-    kind: str  # "timeline", "expression" or "aus"
+    kind: str  # "timeline", "expression", "aus" or "table"
+    warnings: tuple[str, ...] = ()  # what reading a table gated, dropped or ignored
 
 
 def resolve_target(target: str | None, library: Library, fps: float | None = None) -> Target:
@@ -91,10 +92,13 @@ def render(
     plugins: Plugins | None = None,
     extra_paths: Iterable[str | Path] = (),
     progress: bool = True,
+    capture: dict[str, Any] | None = None,
 ) -> RenderResult:
     """Render ``target`` (see :func:`resolve_target`; also a path to an expression or timeline file).
 
-    Everything is resolved and validated before the back end starts, so a user error writes nothing.
+    A ``.csv``/``.jsonl``/``.json`` target is a capture table (OpenFace, Py-Feat, ARKit or generic; see
+    :mod:`facs_engine.capture`), read with the ``capture`` options. Everything is resolved and validated
+    before the back end starts, so a user error writes nothing.
     """
     plugins = plugins or default_plugins()
     paths = list(extra_paths)
@@ -116,7 +120,7 @@ def render(
         raise FacsError(f"unknown backend {backend!r}" + did_you_mean(backend, backends))
     cls = backends[backend].cls
     opts = cls.parse_options(options or {})
-    resolved = resolve_target(target, library, fps)
+    resolved = _table_target(target, library, fps, capture) if _is_table(target) else resolve_target(target, library, fps)
     rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
     # Every AU the frames use must be posable before the back end writes anything.
     rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
@@ -137,7 +141,29 @@ def render(
     finally:
         if bar:
             bar.close()
-    return RenderResult(count, out_path, resolved, scheduler.clamps.lines(rig, count))
+    return RenderResult(count, out_path, resolved, [*resolved.warnings, *scheduler.clamps.lines(rig, count)])
+
+
+def _is_table(target: str | None) -> bool:
+    from .capture import TABLE_SUFFIXES
+
+    return target is not None and target.lower().endswith(TABLE_SUFFIXES)
+
+
+def _table_target(path: str, library: Library, fps: float | None, capture: dict[str, Any] | None) -> Target:
+    """A capture table as per-frame AU states at ``fps`` (default: the recording's own rate)."""
+    from .capture import read_table, table_frames
+
+    frames = table_frames(read_table(path, capture, library), fps, capture, library)
+    return Target(Path(path).stem, frames.states, frames.fps, "table", tuple(frames.warnings))
+
+
+def read_table(path: str | Path, options: dict[str, Any] | None = None, library: Library | None = None):
+    """A capture table (OpenFace, Py-Feat, ARKit, generic) as a :class:`facs_engine.capture.CaptureTable`;
+    ``facs_engine.capture.table_frames`` turns it into per-frame AU states."""
+    from .capture import read_table as read
+
+    return read(path, options, library)
 
 
 def _name_in_file(library: Library, path: Path) -> str:

@@ -47,7 +47,7 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
         plugins.pm.hook.register_commands(subparsers=sub)
 
     r = sub.add_parser("render", help="render a timeline, an expression or inline AUs to a back end")
-    r.add_argument("target", nargs="?", help="timeline or expression name, a .yaml file, or AUs like 'AU6+AU12C'")
+    r.add_argument("target", nargs="?", help="timeline or expression name, a .yaml file, a capture table (.csv/.jsonl), or AUs like 'AU6+AU12C'")
     r.add_argument("--face", help="face name or face file (default: the shipped default face)")
     r.add_argument("--backend", default="obj", help="output back end (see 'facs-engine backends'; default obj)")
     r.add_argument("--out", type=Path, help="output folder (default out/<target>)")
@@ -55,6 +55,8 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="back-end option")
     r.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
     r.add_argument("--quiet", action="store_true", help="no progress bar, no summary")
+    r.add_argument("--table-format", choices=["openface", "pyfeat", "arkit", "generic"], help="capture table format (default: sniffed)")
+    r.add_argument("--capture", action="append", default=[], metavar="KEY=VALUE", help="capture table option (docs/capture.md)")
 
     v = sub.add_parser("validate", help="check data files; prints path:line:col: field: message for every problem")
     v.add_argument("paths", nargs="+", type=Path)
@@ -139,6 +141,7 @@ def _run(args, plugins) -> int:
             plugins=plugins,
             extra_paths=extra,
             progress=not args.quiet,
+            capture={**_settings(args.capture), **({"format": args.table_format} if args.table_format else {})},
         )
         for w in result.warnings:
             print(f"facs-engine: warning: {w}", file=sys.stderr)
