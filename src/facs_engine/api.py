@@ -120,10 +120,13 @@ def render(
         raise FacsError(f"unknown backend {backend!r}" + did_you_mean(backend, backends))
     cls = backends[backend].cls
     opts = cls.parse_options(options or {})
-    resolved = _table_target(target, library, fps, capture) if _is_table(target) else resolve_target(target, library, fps)
     rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
-    # Every AU the frames use must be posable before the back end writes anything.
-    rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
+    if _is_live(target):  # udp:// tcp:// zmq://: frames as messages arrive (the receiver drops unknown AUs)
+        resolved = _live_target(target, rig, fps, capture)
+    else:
+        resolved = _table_target(target, library, fps, capture) if _is_table(target) else resolve_target(target, library, fps)
+        # Every AU the frames use must be posable before the back end writes anything.
+        rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
     scheduler = Scheduler(rig, library)
     info = scheduler.info(resolved.name, resolved.fps, len(resolved.states))
@@ -148,6 +151,19 @@ def _is_table(target: str | None) -> bool:
     from .capture import TABLE_SUFFIXES
 
     return target is not None and target.lower().endswith(TABLE_SUFFIXES)
+
+
+def _is_live(target: str | None) -> bool:
+    return target is not None and target.startswith(("udp://", "tcp://", "zmq://"))
+
+
+def _live_target(url: str, rig: Rig, fps: float | None, capture: dict[str, Any] | None) -> Target:
+    from .capture.live import LiveInput, LiveStream, live_options, posable_aus
+
+    o = live_options(capture)
+    live = LiveInput(url, posable_aus(rig), max_bytes=o.max_bytes)
+    stream = LiveStream(live, fps or 30.0, o.frames, o.idle_timeout)
+    return Target("live", stream, stream.fps, "live")  # type: ignore[arg-type]  # a sized iterable of states
 
 
 def _table_target(path: str, library: Library, fps: float | None, capture: dict[str, Any] | None) -> Target:

@@ -32,13 +32,16 @@ class Plugins:
         self.pm = pluggy.PluginManager(ENTRY_POINT_GROUP)
         self.pm.add_hookspecs(hookspecs)
         from . import actuators, subdivision_cli
+        from .capture import commands as capture_commands
 
         # The core's own plugins register through the same hooks as everyone else's.
         self.pm.register(actuators, name="facs_engine.actuators")
         self.pm.register(subdivision_cli, name="facs_engine.subdivision_cli")
+        self.pm.register(capture_commands, name="facs_engine.capture")
         self._sources: dict[str, str] = {
             "facs_engine.actuators": "built-in (facs_engine.actuators)",
             "facs_engine.subdivision_cli": "built-in (facs_engine.subdivision_cli)",
+            "facs_engine.capture": "built-in (facs_engine.capture.commands)",
         }
         #: Entry points that failed to import: name -> why. Reported by ``facs-engine backends``.
         self.broken: dict[str, str] = {}

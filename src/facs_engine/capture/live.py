@@ -318,3 +318,61 @@ class LiveInput:
 def posable_aus(rig) -> set[int]:
     """AU numbers a rig can pose (known to its library and not driving muscles its face lacks)."""
     return set(rig.au_numbers) - set(rig.unavailable)
+
+
+def live_options(settings: dict | None):
+    """``frames`` (0: until the input goes idle), ``idle_timeout`` seconds (also the wait for the first
+    message), ``max_bytes`` (datagram size limit)."""
+    from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+    class Options(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        frames: int = Field(0, ge=0, description="frames to write (0: until the input goes idle)")
+        idle_timeout: float = Field(5.0, gt=0.0, description="stop after this many seconds without a message")
+        max_bytes: int = Field(MAX_BYTES, ge=64, le=65507, description="datagram size limit")
+
+    try:
+        return Options.model_validate(settings or {})
+    except ValidationError as exc:
+        known = ", ".join(Options.model_fields)
+        raise FacsError(
+            "\n".join(f"--capture {'.'.join(map(str, e['loc']))}: {e['msg']} (live options: {known})" for e in exc.errors())
+        ) from None
+
+
+@dataclass
+class LiveStream:
+    """A live input as the scheduler's states: iterating yields one state per frame, paced at ``fps``,
+    from the first message until ``frames`` are out or no message came for ``idle_timeout`` seconds.
+    ``len()`` is ``frames`` (or an upper bound when 0, for file-name widths)."""
+
+    live: LiveInput
+    fps: float
+    frames: int = 0
+    idle_timeout: float = 5.0
+    clock: Callable[[], float] = time.monotonic
+    sleep: Callable[[float], None] = time.sleep
+    delivered: int = field(default=0, init=False)
+
+    def __len__(self) -> int:
+        return self.frames or 99_999
+
+    def __iter__(self):
+        start = self.clock()
+        while not self.live.poll():
+            if self.clock() - start > self.idle_timeout:
+                raise FacsError(f"live input: no message in {self.idle_timeout:g} s on {self.live.address[0]}:{self.live.address[1]}")
+            self.sleep(0.005)
+        t0, dt = self.clock(), 1.0 / self.fps
+        try:
+            while not self.frames or self.delivered < self.frames:
+                wait = t0 + self.delivered * dt - self.clock()
+                if wait > 0:
+                    self.sleep(wait)
+                state = self.live.update(dt)
+                if self.clock() - (self.live.last_message or t0) > self.idle_timeout:
+                    return
+                self.delivered += 1
+                yield state
+        finally:
+            self.live.close()
