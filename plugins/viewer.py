@@ -897,7 +897,12 @@ def _view_command(args) -> int:
         screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
     try:
-        v.run(max_frames=args.frames)
+        if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)
+            from facs_engine.capture.live import follow
+
+            follow(v, args.listen, max_frames=args.frames)
+        else:
+            v.run(max_frames=args.frames)
         if args.screenshot:
             v.screenshot("window", path=args.screenshot)
             print(args.screenshot)
@@ -926,5 +931,6 @@ def register_commands(subparsers):
     p.add_argument("--paused", action="store_true", help="start paused")
     p.add_argument("--frames", type=int, metavar="N", help="close by itself after N drawn frames (scripting)")
     p.add_argument("--screenshot", metavar="PNG", help="write the window to PNG before closing")
+    p.add_argument("--listen", metavar="URL", help="follow live AU input: udp://127.0.0.1:5000, tcp://..., zmq://...")
     p.add_argument("--screenshot-dir", default=".", help="folder of the S-key screenshots (default: .)")
     p.set_defaults(run=_view_command)

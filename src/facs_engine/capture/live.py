@@ -376,3 +376,33 @@ class LiveStream:
                 yield state
         finally:
             self.live.close()
+
+
+def follow(viewer, url: str, max_frames: int | None = None) -> LiveCounts:
+    """Drive an open viewer's AU sliders from live input until its window closes (or ``max_frames``).
+
+    The viewer's sliders are per AU number, so a one-sided AU shows as the mean of the sides.
+    Uses ``viewer.rig``, ``sliders``, ``_go_live``, ``tick`` and ``should_close``.
+    """
+    with LiveInput(url, posable_aus(viewer.rig)) as live:
+        keys = {s.key for s in viewer.sliders if s.kind == "au"}
+        last, n = time.perf_counter(), 0
+        while not viewer.should_close() and (max_frames is None or n < max_frames):
+            now = time.perf_counter()
+            state = live.update(now - last)
+            last = now
+            both: dict[str, float] = dict.fromkeys(keys, 0.0)
+            for ref, v in state.items():
+                key = f"AU{ref.number}"
+                if key in both:
+                    both[key] += v if not ref.side else v / 2
+            for s in viewer.sliders:  # not set_aus(): it scrolls the panel to each AU it sets
+                if s.key in both:
+                    s.value = min(both[s.key], 1.0)
+            viewer._go_live()  # the viewer's switch to slider posing (no public form yet)
+            viewer.tick()
+            n += 1
+            spare = 1 / 60 - (time.perf_counter() - now)
+            if spare > 0:
+                time.sleep(spare)
+        return live.counts
