@@ -22,7 +22,7 @@ def resample(times: np.ndarray, values: np.ndarray, fps: float, method: str = "l
         return out_t, np.repeat(values[:1], len(out_t), axis=0)
     if method == "nearest":
         i = np.clip(np.searchsorted(times, out_t), 1, len(times) - 1)
-        i -= (out_t - times[i - 1]) < (times[i] - out_t)
+        i -= (out_t - times[i - 1]) <= (times[i] - out_t)  # a tie goes to the earlier sample
         return out_t, values[i]
     # Linear: the interval of each output time, and its fraction, once for every column.
     i = np.clip(np.searchsorted(times, out_t, side="right") - 1, 0, len(times) - 2)
