@@ -113,5 +113,5 @@ def table_frames(table: CaptureTable, fps: float | None = None, options=None, li
         columns[ref] = np.clip(columns.get(ref, 0.0) + col, 0.0, 1.0)
     refs = list(columns)
     matrix = np.round(np.stack([columns[r] for r in refs], axis=1), 6) if refs else np.zeros((len(times), 0))
-    states = [{refs[j]: float(row[j]) for j in np.flatnonzero(row)} for row in matrix]
+    states = [{r: v for r, v in zip(refs, row) if v} for row in matrix.tolist()]
     return TableFrames(states, times - times[0], float(fps), table.report.lines() + notes)

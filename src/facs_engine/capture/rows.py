@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import json
 from dataclasses import dataclass
-from operator import itemgetter
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +53,7 @@ class TableFile:
                 keys.update(dict.fromkeys(rec))
             self.header = list(keys)
         else:
-            self._lines = text.splitlines()
+            self._lines = text.split("\n")  # faster than splitlines(); a trailing \r is whitespace to float()
             first = next((i for i, line in enumerate(self._lines) if line.strip()), None)
             if first is None:
                 raise DataError.single(path, "empty file: no header row")
@@ -74,8 +73,8 @@ class TableFile:
             return self._json_columns(numeric, report, list(text), strict, letters)
         index = {h: i for i, h in enumerate(self.header)}
         wanted = list(numeric) + list(text)
-        pick = itemgetter(*[index[n] for n in wanted]) if wanted else (lambda parts: ())
         n_cols = len(self.header)
+        split = _Splitter([index[n] for n in wanted], n_cols)
         cells: list[tuple] = []
         lines: list[int] = []
         for k in range(self._first + 1, len(self._lines)):
@@ -83,16 +82,20 @@ class TableFile:
             if not line.strip():
                 continue
             report.rows += 1
-            parts = line.split(",")
-            if len(parts) != n_cols and '"' in line:
-                parts = next(csv.reader([line]))
-            if len(parts) != n_cols:
-                report.dropped += 1
-                report.add(Problem(self.path, k + 1, 1, "", f"{len(parts)} cell(s), the header has {n_cols}: row dropped"))
+            count = line.count(",") + 1
+            if count == n_cols:
+                cells.append(split(line))
+                lines.append(k + 1)
                 continue
-            got = pick(parts)
-            cells.append(got if len(wanted) > 1 else (got,))
-            lines.append(k + 1)
+            if '"' in line:  # quoted cells with commas: the slow, exact way
+                parts = next(csv.reader([line]))
+                if len(parts) == n_cols:
+                    cells.append(tuple(parts[i] for i in split.indices))
+                    lines.append(k + 1)
+                    continue
+                count = len(parts)
+            report.dropped += 1
+            report.add(Problem(self.path, k + 1, 1, "", f"{count} cell(s), the header has {n_cols}: row dropped"))
         R = len(cells)
         bad = np.zeros(R, dtype=bool)
         data: dict[str, np.ndarray] = {}
@@ -152,6 +155,26 @@ class TableFile:
                     texts[n][r] = str(rec[n])
         lines = np.array([line for line, _ in self._records], dtype=np.int64)
         return Columns(data, bad, lines, texts)
+
+
+class _Splitter:
+    """Picks cells ``indices`` out of a comma-separated line of ``n`` cells without splitting all of it:
+    the leading cells by ``split`` up to the last one wanted, the trailing by ``rsplit`` (an OpenFace
+    row has ~700 cells; the AUs are its last ~35, pose and gaze within its first half)."""
+
+    def __init__(self, indices: list[int], n: int):
+        self.indices = indices
+        head = [i for i in indices if i < n // 2]
+        tail = [i for i in indices if i >= n // 2]
+        self.head_split = max(head) + 1 if head else 0
+        self.tail_split = n - min(tail) if tail else 0
+        # Where each wanted cell lands: ("h", position in the split) or ("t", position in the rsplit).
+        self.where = [(True, i) if i < n // 2 else (False, 1 + i - (n - self.tail_split)) for i in indices]
+
+    def __call__(self, line: str) -> tuple:
+        h = line.split(",", self.head_split) if self.head_split else ()
+        t = line.rsplit(",", self.tail_split) if self.tail_split else ()
+        return tuple(h[j] if is_head else t[j] for is_head, j in self.where)
 
 
 def _cell_col(line: str, index: int) -> int:
