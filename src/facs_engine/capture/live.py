@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable
 from urllib.parse import parse_qs, urlsplit
 
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
 from ..errors import FacsError
 from ..intensity import LETTERS, AURef, parse_au_ref
 
@@ -320,21 +322,22 @@ def posable_aus(rig) -> set[int]:
     return set(rig.au_numbers) - set(rig.unavailable)
 
 
-def live_options(settings: dict | None):
-    """``frames`` (0: until the input goes idle), ``idle_timeout`` seconds (also the wait for the first
-    message), ``max_bytes`` (datagram size limit)."""
-    from pydantic import BaseModel, ConfigDict, Field, ValidationError
+class LiveOptions(BaseModel):
+    """Options of a live render target (``--capture KEY=VALUE``)."""
 
-    class Options(BaseModel):
-        model_config = ConfigDict(extra="forbid")
-        frames: int = Field(0, ge=0, description="frames to write (0: until the input goes idle)")
-        idle_timeout: float = Field(5.0, gt=0.0, description="stop after this many seconds without a message")
-        max_bytes: int = Field(MAX_BYTES, ge=64, le=65507, description="datagram size limit")
+    model_config = ConfigDict(extra="forbid")
 
+    frames: int = Field(0, ge=0, description="frames to write (0: until the input goes idle)")
+    idle_timeout: float = Field(5.0, gt=0.0, description="stop after this many seconds without a message (also the wait for the first)")
+    max_bytes: int = Field(MAX_BYTES, ge=64, le=65507, description="datagram size limit")
+
+
+def live_options(settings: dict | None) -> LiveOptions:
+    """``--capture`` settings of a live target, validated; a FacsError names each bad key."""
     try:
-        return Options.model_validate(settings or {})
+        return LiveOptions.model_validate(settings or {})
     except ValidationError as exc:
-        known = ", ".join(Options.model_fields)
+        known = ", ".join(LiveOptions.model_fields)
         raise FacsError(
             "\n".join(f"--capture {'.'.join(map(str, e['loc']))}: {e['msg']} (live options: {known})" for e in exc.errors())
         ) from None
