@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 from ..hookspecs import hookimpl
 
 
@@ -15,7 +17,7 @@ def _send(args) -> int:
     capture = {**_settings(args.capture), **({"format": args.table_format} if args.table_format else {})}
     frames = table_frames(read_table(args.table, capture, library), args.fps, capture, library)
     for w in frames.warnings:
-        print(f"facs-engine: warning: {w}")
+        print(f"facs-engine: warning: {w}", file=sys.stderr)
     payloads = messages(frames, args.format, args.speed)
     for _ in range(args.loop or 1):
         n = send(payloads, args.url, frames.fps, realtime=args.realtime)
