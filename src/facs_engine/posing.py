@@ -18,7 +18,9 @@ import numpy as np
 
 from .frame import Frame, SequenceInfo
 from .interpolation import lerp
-from .plan import Plan, State
+from .plan import Plan, State, Transition
+
+_ONE = np.ones(1)
 from .rig import Rig
 from .timebase import frame_time
 
@@ -104,10 +106,10 @@ class FramePoser:
     def frames(self, plan: Plan | Iterable[State], fps: float) -> Iterator[Frame]:
         """Pose every frame of ``plan`` (a list of states is a plan of one-frame keys, each solved by
         itself); frame ``index`` is at ``index / fps`` s. Clamps are added to ``self.clamps``."""
-        if not isinstance(plan, Plan):
-            plan = Plan.of_states(plan)
+        # A plain iterable (a live stream) is read lazily: each state is a one-frame key, posed as it comes.
+        samples = plan.samples() if isinstance(plan, Plan) else ((Transition(st, st, _ONE), 1.0) for st in plan)
         rig = self.rig
-        for index, (transition, s) in enumerate(plan.samples()):
+        for index, (transition, s) in enumerate(samples):
             a, b = self.key(transition.start), self.key(transition.end)
             c = lerp(a.coefficients, b.coefficients, s).astype(np.float32)
             channels = {ch: float(lerp(a.channels[ch], b.channels[ch], s)) for ch in b.channels}
