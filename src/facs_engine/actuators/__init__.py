@@ -1,14 +1,45 @@
-"""Actuator kinds. Built-in kinds register through the same ``register_actuators`` hook as plugins."""
+"""Actuator kinds: the paper's ``linear`` muscle, the ``eyelid`` and Waters' ``sphincter``.
+
+The built-in kinds register through the same ``register_actuators`` hook as a plugin's, so a face
+file names them the same way. The kinds' modules (numpy, pydantic) are imported when the hook is
+called, not when the plugin manager starts (``facs-engine --help`` needs none of them).
+"""
 
 from __future__ import annotations
 
-from ..hookspecs import hookimpl
-from .base import ActuatorContext, ActuatorKind, FibreForm, FieldForm, NonlinearForm
-from .muscle import LinearMuscle
+import importlib
+from typing import Any
 
-__all__ = ["ActuatorContext", "ActuatorKind", "FibreForm", "FieldForm", "NonlinearForm", "LinearMuscle"]
+from ..hookspecs import hookimpl
+
+#: Public names of this package -> the module that defines them (imported on first access).
+_EXPORTS = {
+    "ActuatorContext": "base",
+    "ActuatorKind": "base",
+    "FibreForm": "base",
+    "FieldForm": "base",
+    "NonlinearForm": "base",
+    "LinearMuscle": "muscle",
+    "Eyelid": "eyelid",
+    "Sphincter": "sphincter",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
 
 
 @hookimpl
 def register_actuators(register):
-    register(LinearMuscle)
+    from .eyelid import Eyelid
+    from .muscle import LinearMuscle
+    from .sphincter import Sphincter
+
+    for kind in (LinearMuscle, Eyelid, Sphincter):
+        register(kind)

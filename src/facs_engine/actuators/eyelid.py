@@ -34,8 +34,7 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from facs_engine.actuators import ActuatorContext, ActuatorKind, NonlinearForm
-from facs_engine.hookspecs import hookimpl
+from .base import ActuatorContext, ActuatorKind, NonlinearForm
 
 
 class EyelidParams(BaseModel):
@@ -137,7 +136,3 @@ class Eyelid(ActuatorKind):
 
         return NonlinearForm(apply)
 
-
-@hookimpl
-def register_actuators(register):
-    register(Eyelid)

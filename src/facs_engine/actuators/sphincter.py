@@ -26,8 +26,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from facs_engine.actuators import ActuatorContext, ActuatorKind, FieldForm
-from facs_engine.hookspecs import hookimpl
+from .base import ActuatorContext, ActuatorKind, FieldForm
 
 Vec3 = tuple[float, float, float]
 
@@ -66,7 +65,3 @@ class Sphincter(ActuatorKind):
             centre = np.asarray(ctx.skin[0], dtype=np.float64)
         return FieldForm(sphincter_field(ctx.rest[ctx.vertices], centre, p, mirror_x=ctx.side == "R"))
 
-
-@hookimpl
-def register_actuators(register):
-    register(Sphincter)
