@@ -23,7 +23,7 @@ from _synthetic import all_muscles_au, synthetic_face  # noqa: E402
 
 from facs_engine.intensity import AURef  # noqa: E402
 from facs_engine.plugins import Plugins  # noqa: E402
-from facs_engine.rig import Rig  # noqa: E402
+from facs_engine.rig import load_rig  # noqa: E402
 
 
 def best_of(fn, repeat: int) -> float:
@@ -110,7 +110,7 @@ def main() -> None:
     ap.add_argument("--loop-sample", type=int, default=3000)
     args = ap.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''} cpus={os.cpu_count()} python {platform.python_version()} numpy {np.__version__}")
-    kinds = Plugins(entry_points=False).actuator_kinds()
+    builtin = Plugins(entry_points=False)
     bandwidth = copy_bandwidth()
     print(f"memory copy bandwidth: {bandwidth / 1e9:.1f} GB/s (read + write)")
     print(
@@ -120,7 +120,7 @@ def main() -> None:
     for size in args.sizes:
         face = synthetic_face(size)
         t0 = time.perf_counter()
-        rig = Rig(face, all_muscles_au(face), kinds)
+        rig = load_rig(face, aus=all_muscles_au(face), plugins=builtin)
         compile_s = time.perf_counter() - t0
         c, _, _, rot = rig.solve({AURef(1): 1.0})
         V = rig.mesh.n_skin

@@ -26,8 +26,8 @@ import platform
 import time
 
 
-from facs_engine.api import default_plugins, load_library, resolve_target
-from facs_engine.rig import Rig
+from facs_engine.api import load_library, resolve_target
+from facs_engine.rig import Rig, load_rig
 from facs_engine_plugins.gl_scene import SceneRenderer
 from facs_engine_plugins.png import encode_png
 
@@ -39,7 +39,7 @@ def refined_rig(lib, levels: int) -> Rig:
     n, m = face.lattice.shape
     step = {"rows": [0, n - 1], "cols": [0, m - 1], "levels": levels}
     big = refine_face(face, [step], validate=False)
-    return Rig(big, lib.action_units(), default_plugins().actuator_kinds())
+    return load_rig(big, lib)
 
 
 def bench(label: str, rig: Rig, states: list, size: tuple[int, int], args) -> dict:
@@ -109,8 +109,7 @@ def main() -> None:
     ap.add_argument("--skip-big", action="store_true")
     args = ap.parse_args()
     lib = load_library()
-    kinds = default_plugins().actuator_kinds()
-    rig = Rig(lib.face(None), lib.action_units(), kinds)
+    rig = load_rig(None, lib)
     target = resolve_target("smile" if "smile" in lib.timelines else None, lib)
     states = (target.states * (args.frames // max(len(target.states), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]

@@ -7,7 +7,7 @@ else a synthetic 48x34 ellipsoid head with 30 muscles. For 1, 2 and 3 levels, ev
 and columns) and locally (the middle third of the rows x the front third of the columns), it prints
 the refined lattice, the skin points, the time of the lattice refinement alone (numpy), of the whole
 ``refine_face`` (validated FaceRig, every index remapped; also without pydantic's per-point
-validation), and of ``Rig(...)`` on the refined face, with ratios to the coarse rig. A last case
+validation), and of ``load_rig`` on the refined face, with ratios to the coarse rig. A last case
 refines past one million skin points and checks it takes under 2 s.
 """
 
@@ -28,7 +28,7 @@ from _synthetic import all_muscles_au, synthetic_face  # noqa: E402
 
 from facs_engine.models.face import FaceRig  # noqa: E402
 from facs_engine.plugins import Plugins  # noqa: E402
-from facs_engine.rig import Rig  # noqa: E402
+from facs_engine.rig import load_rig  # noqa: E402
 from facs_engine.subdivision import refine_face, subdivide_lattice  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,7 +50,7 @@ def load_face():
         try:
             from facs_engine.api import load_library
 
-            lib = load_library(plugins=Plugins())
+            lib = load_library(plugins=Plugins(entry_points=False))
             return lib.face("default"), lib.action_units(), f"default face ({path.relative_to(ROOT)})"
         except Exception as exc:  # the library is being authored: fall back to the face file alone
             from facs_engine.yamlio import read_document, validate
@@ -73,14 +73,11 @@ def main() -> None:
     ap.add_argument("--no-validate-big", action="store_true", help="skip the validated refine of the 1M case")
     args = ap.parse_args()
     face, aus, label = load_face()
-    # The default face uses plugin actuator kinds (eyelid, sphincter): take the installed ones.
-    kinds = Plugins(entry_points=False).actuator_kinds()
-    if any(mu.kind not in kinds for mu in face.muscles.values()):
-        kinds = Plugins().actuator_kinds()
+    builtin = Plugins(entry_points=False)  # the default face's actuator kinds are all built in
     n, m = face.lattice.shape
     print(f"{label}: {n}x{m} designed half, {skin_points(n, m)} skin points, {len(face.muscles)} muscles, {len(aus)} AUs")
     print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, {os.cpu_count()} CPUs")
-    t_rig0, _ = best_of(lambda: Rig(face, aus, kinds), args.repeat)
+    t_rig0, _ = best_of(lambda: load_rig(face, aus=aus, plugins=builtin), args.repeat)
     print(f"coarse rig compile: {t_rig0 * 1e3:.1f} ms\n")
     half = np.asarray(face.lattice.rows, dtype=np.float64)
     everywhere = {"rows": [0, n - 1], "cols": [0, m - 1]}
@@ -94,7 +91,7 @@ def main() -> None:
             t_lat, _ = best_of(lambda: subdivide_lattice(half, steps, creases=face.lattice.creases), args.repeat)
             t_ref, fine = best_of(lambda: refine_face(face, steps), args.repeat)
             t_nov, _ = best_of(lambda: refine_face(face, steps, validate=False), args.repeat)
-            t_rig, _ = best_of(lambda: Rig(fine, aus, kinds), args.repeat)
+            t_rig, _ = best_of(lambda: load_rig(fine, aus=aus, plugins=builtin), args.repeat)
             n2, m2 = fine.lattice.shape
             V = skin_points(n2, m2)
             print(
@@ -113,7 +110,7 @@ def main() -> None:
     if not args.no_validate_big:
         t_ref, fine = best_of(lambda: refine_face(face, steps), 1)
         print(f"  refine_face, validated FaceRig       {t_ref:6.3f} s   {'OK' if t_ref < 2 else 'SLOW'}")
-    t_rig, _ = best_of(lambda: Rig(fine, aus, kinds), 1)
+    t_rig, _ = best_of(lambda: load_rig(fine, aus=aus, plugins=builtin), 1)
     print(f"  rig recompile                        {t_rig:6.3f} s   ({t_rig / t_rig0:.0f}x the coarse rig, {V / skin_points(n, m):.0f}x the points)")
 
 

@@ -878,21 +878,14 @@ def register_backends(register):
 
 # -- the `view` command ---------------------------------------------------------------------------------
 def _view_command(args) -> int:
-    from facs_engine.api import default_plugins
-    from facs_engine.library import Library
+    from facs_engine.library import load_library
+    from facs_engine.targets import data_files, resolve_face
 
-    plugins = default_plugins()
-    extra = [Path(p) for p in args.library]
-    target = args.target
-    if target is not None and target.endswith((".yaml", ".yml")):
-        extra.append(Path(target))
-    lib = Library.load(extra, actuator_kinds=plugins.actuator_kinds())
-    if target is not None and target.endswith((".yaml", ".yml")):
-        from facs_engine.api import _name_in_file
-
-        target = _name_in_file(lib, Path(target))
+    # Files named as target or face join the library, as for `render`; Viewer.open resolves the target.
+    lib = load_library([*args.library, *data_files(args.target, args.face)])
+    face = resolve_face(args.face, lib).face  # Viewer.open takes a face name
     v = Viewer.open(
-        target, library=lib, face=args.face, fps=args.fps, width=args.width, height=args.height,
+        args.target, library=lib, face=face, fps=args.fps, width=args.width, height=args.height,
         panel=not args.no_panel, camera=args.camera, playing=not args.paused, shading=args.shading,
         screenshot_dir=args.screenshot_dir,
     )  # fmt: skip

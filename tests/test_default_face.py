@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from facs_engine.api import load_library
-from facs_engine.rig import Rig
+from facs_engine.rig import load_rig
 
 
 @pytest.fixture(scope="module")
@@ -17,9 +17,7 @@ def lib():
 
 @pytest.fixture(scope="module")
 def rig(lib):
-    from facs_engine.api import default_plugins
-
-    return Rig(lib.face(), lib.action_units(), default_plugins().actuator_kinds())
+    return load_rig(None, lib)
 
 
 def motion(rig, aus, name):

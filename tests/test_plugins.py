@@ -132,14 +132,14 @@ class PuffPlugin:
 
 def test_actuator_kind_plugin(tiny_face):
     from facs_engine.models.action_unit import ActionUnit
-    from facs_engine.rig import Rig
+    from facs_engine.rig import load_rig
 
     p = Plugins(entry_points=False)
     p.register(PuffPlugin())
     face = tiny_face.model_copy(
         update={"muscles": {**tiny_face.muscles, "cheek_puller": tiny_face.muscles["cheek_puller"].model_copy(update={"kind": "puff"})}}
     )
-    rig = Rig(face, {1: ActionUnit(au=1, name="Puff", muscles={"cheek_puller": 0.5})}, p.actuator_kinds())
+    rig = load_rig(face, aus={1: ActionUnit(au=1, name="Puff", muscles={"cheek_puller": 0.5})}, plugins=p)
     v = rig.pose("L1").vertices
     d = v - rig.rest
     side = rig.mesh.skin.side

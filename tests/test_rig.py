@@ -7,10 +7,10 @@ from facs_engine.actuators.muscle import displacement
 from facs_engine.intensity import AURef
 from facs_engine.models.action_unit import ActionUnit
 from facs_engine.plugins import Plugins
-from facs_engine.rig import Rig
+from facs_engine.rig import load_rig
 
 
-KINDS = Plugins(entry_points=False).actuator_kinds()
+BUILTIN = Plugins(entry_points=False)
 AUS = {
     1: ActionUnit(au=1, name="Cheek", muscles={"cheek_puller": -0.6}),
     2: ActionUnit(au=2, name="Stretch", muscles={"cheek_puller": 0.5}),
@@ -22,7 +22,7 @@ AUS = {
 
 @pytest.fixture
 def rig(tiny_face):
-    return Rig(tiny_face, AUS, KINDS)
+    return load_rig(tiny_face, aus=AUS, plugins=BUILTIN)
 
 
 def skin(rig, v):
@@ -126,7 +126,7 @@ def test_jaw_opens_block_and_clamps(rig, tiny_face):
     d0 = np.linalg.norm(np.cross(rest[jaw.vertices] - jaw.pivot, jaw.axis), axis=1)
     d1 = np.linalg.norm(np.cross(v[jaw.vertices] - jaw.pivot, jaw.axis), axis=1)
     assert np.allclose(d0, d1, atol=1e-4)
-    huge = Rig(tiny_face, {26: ActionUnit(au=26, name="j", rotations={"jaw": 80})}, KINDS)
+    huge = load_rig(tiny_face, aus={26: ActionUnit(au=26, name="j", rotations={"jaw": 80})}, plugins=BUILTIN)
     assert huge.pose("AU26").rotations["jaw"] == tiny_face.jaw.max_open_deg
 
 
@@ -160,7 +160,7 @@ def test_unknown_au_is_a_user_error(rig):
 def test_au_naming_a_missing_muscle(tiny_face):
     from facs_engine.errors import FacsError
 
-    rig = Rig(tiny_face, {9: ActionUnit(au=9, name="x", muscles={"nope": -1}), **AUS}, KINDS)
+    rig = load_rig(tiny_face, aus={9: ActionUnit(au=9, name="x", muscles={"nope": -1}), **AUS}, plugins=BUILTIN)
     rig.pose("AU1")  # the other AUs still work on this face
     with pytest.raises(FacsError, match="nope"):
         rig.pose("AU9")
@@ -175,7 +175,8 @@ def test_jaw_edge_ramp():
 
 def test_face_file_subdivision_is_applied_at_compile(tiny_face):
     refined = type(tiny_face).model_validate({**tiny_face.model_dump(), "subdivision": [{"rows": [1, 6], "levels": 1}]})
-    coarse_rig, fine_rig = Rig(tiny_face, AUS, KINDS), Rig(refined, AUS, KINDS)
+    coarse_rig = load_rig(tiny_face, aus=AUS, plugins=BUILTIN)
+    fine_rig = load_rig(refined, aus=AUS, plugins=BUILTIN)
     assert fine_rig.face.lattice.shape[0] > coarse_rig.face.lattice.shape[0]
     assert fine_rig.face.subdivision == []
     a = coarse_rig.landmark(coarse_rig.pose("AU1").vertices, "cheek.L") - coarse_rig.landmark(coarse_rig.rest, "cheek.L")

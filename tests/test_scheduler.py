@@ -6,13 +6,13 @@ import pytest
 from facs_engine.intensity import AURef
 from facs_engine.interpolation import steps
 from facs_engine.models.expression import Timeline
-from facs_engine.rig import Rig
+from facs_engine.rig import load_rig
 from facs_engine.scheduler import Scheduler, canonical, plan
 
 
 from facs_engine.plugins import Plugins
 
-KINDS = Plugins(entry_points=False).actuator_kinds()
+BUILTIN = Plugins(entry_points=False)
 
 
 def timeline(**kw) -> Timeline:
@@ -70,8 +70,7 @@ def test_canonical_names():
 
 
 def test_frames_report_clamps(tiny_library):
-    face = tiny_library.face("tiny")
-    rig = Rig(face, tiny_library.action_units(), KINDS)
+    rig = load_rig("tiny", tiny_library, plugins=BUILTIN)
     sched = Scheduler(rig, tiny_library)
     states = [{AURef(2): 1.0, AURef(2, "L"): s} for s in (0.0, 0.5, 1.0)]
     frames = list(sched.frames(states, 24))
@@ -82,10 +81,9 @@ def test_frames_report_clamps(tiny_library):
 
 
 def test_deterministic_bytes(tiny_library):
-    face = tiny_library.face("tiny")
     runs = []
     for _ in range(2):
-        rig = Rig(face, tiny_library.action_units(), KINDS)
+        rig = load_rig("tiny", tiny_library, plugins=BUILTIN)
         states = plan(tiny_library.timelines["wave"].model, tiny_library)
         runs.append(b"".join(f.vertices.tobytes() for f in Scheduler(rig, tiny_library).frames(states, 24)))
     assert runs[0] == runs[1]

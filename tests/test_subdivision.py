@@ -14,7 +14,7 @@ from facs_engine.lattice import build_topology, lattice_positions, mirror_positi
 from facs_engine.models.action_unit import ActionUnit
 from facs_engine.models.face import FaceRig
 from facs_engine.plugins import Plugins
-from facs_engine.rig import Rig
+from facs_engine.rig import load_rig
 from facs_engine.subdivision import (
     bspline_curve,
     bspline_domain,
@@ -43,8 +43,11 @@ def size(a) -> float:
     return float(np.ptp(a.reshape(-1, 3), axis=0).max())
 
 
+BUILTIN = Plugins(entry_points=False)
+
+
 def kinds():
-    return Plugins(entry_points=False).actuator_kinds()
+    return BUILTIN.actuator_kinds()
 
 
 # -- eq. 1 and the 1-D invariance --------------------------------------------------------------------------
@@ -333,7 +336,7 @@ def _au(muscle, c):
 
 
 def _displacements(face, muscle, c):
-    rig = Rig(face, _au(muscle, c), kinds())
+    rig = load_rig(face, aus=_au(muscle, c), plugins=BUILTIN)
     pose = rig.pose("AU1")
     return rig, pose.vertices[: rig.mesh.n_skin].astype(np.float64) - rig.rest[: rig.mesh.n_skin]
 
@@ -412,7 +415,7 @@ def test_the_jaw_still_opens_the_same_skin():
     face = FaceRig.model_validate(tiny_face_dict(10, 9))
     r = refine(face, [{"rows": [2, 9], "cols": [0, 8], "levels": 2}])
     aus = {26: ActionUnit(au=26, name="Jaw Drop", rotations={"jaw": 12})}
-    rig0, rig1 = Rig(face, aus, kinds()), Rig(r.face, aus, kinds())
+    rig0, rig1 = load_rig(face, aus=aus, plugins=BUILTIN), load_rig(r.face, aus=aus, plugins=BUILTIN)
     w0 = dict(zip(rig0.jaw.vertices.tolist(), rig0.jaw.weights.tolist()))
     t0, t1 = rig0.mesh.skin, rig1.mesh.skin
     # Full-weight coarse points that survive keep full weight; refined points stay in the block's extent.
@@ -600,12 +603,12 @@ def test_default_face_rig_after_refinement_moves_landmarks_alike():
     from facs_engine.api import load_library
     from facs_engine.intensity import AURef
 
-    lib = load_library()
-    face, aus, all_kinds = lib.face("default"), lib.action_units(), Plugins().actuator_kinds()
+    lib = load_library(plugins=BUILTIN)  # the default face's actuator kinds are built in
+    face = lib.face("default")
     n, m = face.lattice.shape
     fine = refine_face(face, [{"rows": [0, n - 1], "cols": [0, m - 1], "levels": 1}])
-    assert list(face_findings(fine, all_kinds)) == []
-    rig0, rig1 = Rig(face, aus, all_kinds), Rig(fine, aus, all_kinds)
+    assert list(face_findings(fine, kinds())) == []
+    rig0, rig1 = load_rig(face, lib, plugins=BUILTIN), load_rig(fine, lib, plugins=BUILTIN)
     errors = []
     for au in rig0.au_numbers:
         if au in rig0.unavailable:

@@ -4,13 +4,53 @@
     >>> rig = fe.load_rig()                      # the shipped default face and FACS library
     >>> pose = rig.pose("AU6+AU12C")             # (V, 3) float32 vertices in pose.vertices
     >>> fe.render("smile", backend="obj", out="out/smile")
+
+The names below are imported on first use (PEP 562), so ``import facs_engine`` and the CLI's
+``--help`` do not pay for numpy, scipy and every data model up front.
 """
 
-from .api import load_library, load_rig, render, resolve_target
-from .errors import DataError, FacsError
-from .library import Library
-from .rig import Pose, Rig
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-__all__ = ["load_library", "load_rig", "render", "resolve_target", "DataError", "FacsError", "Library", "Pose", "Rig"]
+#: Public name -> the module that defines it.
+_EXPORTS = {
+    "AURef": "intensity",
+    "DataError": "errors",
+    "FacsError": "errors",
+    "Library": "library",
+    "load_library": "library",
+    "Pose": "rig",
+    "Rig": "rig",
+    "load_rig": "rig",
+    "render": "api",
+    "RenderResult": "api",
+    "Target": "targets",
+    "resolve_face": "targets",
+    "resolve_target": "targets",
+}
+
+__all__ = sorted(_EXPORTS)
+
+if TYPE_CHECKING:
+    from .api import RenderResult, render
+    from .errors import DataError, FacsError
+    from .intensity import AURef
+    from .library import Library, load_library
+    from .rig import Pose, Rig, load_rig
+    from .targets import Target, resolve_face, resolve_target
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])

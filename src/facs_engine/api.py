@@ -1,4 +1,8 @@
-"""The Python API, mirroring the CLI: load a library and a face, pose AUs, render a target to a back end."""
+"""The Python API, mirroring the CLI: load a library and a face, pose AUs, render a target to a back end.
+
+The loaders and resolvers live with what they load (:mod:`.library`, :mod:`.rig`, :mod:`.targets`,
+:mod:`.plugins`); this module re-exports them beside :func:`render`, which ties them together.
+"""
 
 from __future__ import annotations
 
@@ -8,83 +12,35 @@ from typing import Any, Iterable
 
 from .backend import run_backend
 from .errors import FacsError
-from .intensity import AURef, looks_like_au_list, parse_au_list
-from .library import Library
-from .plugins import Plugins
+from .library import Library, load_library
+from .plugins import Plugins, default_plugins
 from .progress import Progress
-from .rig import Rig
-from .scheduler import Scheduler, State, plan
+from .rig import load_rig
+from .scheduler import Scheduler
 from .suggest import did_you_mean
+from .targets import Target, data_files, resolve_face, resolve_target
 
-_PLUGINS: Plugins | None = None
-
-
-def default_plugins() -> Plugins:
-    """The process-wide plugin manager (entry points loaded once)."""
-    global _PLUGINS
-    if _PLUGINS is None:
-        _PLUGINS = Plugins()
-    return _PLUGINS
-
-
-def load_library(paths: Iterable[str | Path] = (), shipped: bool = True, plugins: Plugins | None = None) -> Library:
-    """The shipped FACS library plus ``paths`` (files or folders), validated and cross-checked."""
-    plugins = plugins or default_plugins()
-    return Library.load(paths, shipped=shipped, actuator_kinds=plugins.actuator_kinds())
-
-
-def load_rig(face: str | None = None, library: Library | None = None, plugins: Plugins | None = None) -> Rig:
-    """Compile ``face`` (a face name, or None for the default face) against the library's AUs."""
-    plugins = plugins or default_plugins()
-    library = library or load_library(plugins=plugins)
-    return Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
-
-
-@dataclass(frozen=True)
-class Target:
-    """What to render: a name, the AU intensities of every frame, and the fps."""
-
-    name: str
-    states: list[State]
-    fps: float
-    kind: str  # "timeline", "expression" or "aus"
-
-
-def resolve_target(target: str | None, library: Library, fps: float | None = None) -> Target:
-    """A timeline name, an expression name, inline AUs ("AU6+AU12C"), or None (the neutral face).
-
-    A timeline wins over an expression of the same name. (Files are added to the library by the caller.)
-    """
-    if target is None:
-        return Target("neutral", [{}], fps or 24.0, "expression")
-    if target in library.timelines:
-        tl = library.timelines[target].model
-        f = fps or tl.fps
-        return Target(target, plan(tl, library, f), f, "timeline")
-    if target in library.expressions:
-        return Target(target, [library.expression_aus(target)], fps or 24.0, "expression")
-    if looks_like_au_list(target):
-        aus: dict[AURef, float] = parse_au_list(target)
-        name = "_".join(str(k) for k in aus)
-        return Target(name, [aus], fps or 24.0, "aus")
-    names = list(library.timelines) + list(library.expressions)
-    raise FacsError(f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names))
+__all__ = [
+    "RenderResult", "Target", "default_plugins", "load_library", "load_rig", "render", "resolve_face", "resolve_target",
+]  # fmt: skip
 
 
 @dataclass
 class RenderResult:
+    """frames : how many the back end received; out : the folder it was given; warnings : clamp reports."""
+
     frames: int
-    out: Path | None
+    out: Path
     target: Target
     warnings: list[str] = field(default_factory=list)
 
 
 def render(
-    target: str | None = None,
+    target: str | Path | None = None,
     backend: str = "obj",
     out: str | Path | None = None,
     *,
-    face: str | None = None,
+    face: str | Path | None = None,
     fps: float | None = None,
     options: dict[str, Any] | None = None,
     library: Library | None = None,
@@ -92,23 +48,18 @@ def render(
     extra_paths: Iterable[str | Path] = (),
     progress: bool = True,
 ) -> RenderResult:
-    """Render ``target`` (see :func:`resolve_target`; also a path to an expression or timeline file).
+    """Render ``target`` (see :func:`~facs_engine.targets.resolve_target`) on ``face`` (a name, a face
+    file or None, see :func:`~facs_engine.targets.resolve_face`) to ``out`` (default ``out/<name>``).
 
     Everything is resolved and validated before the back end starts, so a user error writes nothing.
     """
     plugins = plugins or default_plugins()
-    paths = list(extra_paths)
-    if target is not None and target.endswith((".yaml", ".yml")):
-        p = Path(target)
-        if not p.is_file():
-            raise FacsError(f"{target}: no such file")
-        paths.append(p)
+    # Data files named as target or face join the library, so its cross-checks see them.
+    paths = [*extra_paths, *data_files(target, face)]
     if library is None:
-        library = Library.load(paths, actuator_kinds=plugins.actuator_kinds())
+        library = load_library(paths, plugins=plugins)
     elif paths:
         library = library.with_paths(paths, actuator_kinds=plugins.actuator_kinds())
-    if target is not None and target.endswith((".yaml", ".yml")):
-        target = _name_in_file(library, Path(target))
     backends = plugins.backends()
     if backend not in backends and backend in plugins.broken:
         raise FacsError(f"backend {backend!r} failed to load: {plugins.broken[backend]}")
@@ -117,7 +68,7 @@ def render(
     cls = backends[backend].cls
     opts = cls.parse_options(options or {})
     resolved = resolve_target(target, library, fps)
-    rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
+    rig = load_rig(resolve_face(face, library), library, plugins=plugins)
     # Every AU the frames use must be posable before the back end writes anything.
     rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
@@ -138,12 +89,3 @@ def render(
         if bar:
             bar.close()
     return RenderResult(count, out_path, resolved, scheduler.clamps.lines(rig, count))
-
-
-def _name_in_file(library: Library, path: Path) -> str:
-    resolved = path.resolve()
-    for table in (library.timelines, library.expressions):
-        for name, entry in table.items():
-            if entry.doc.path.resolve() == resolved:
-                return name
-    raise FacsError(f"{path}: not an expression or timeline file")

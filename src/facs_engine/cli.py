@@ -1,4 +1,8 @@
-"""The ``facs-engine`` command line: render, validate, list, schema, backends."""
+"""The ``facs-engine`` command line: render, validate, list, schema, backends, and plugins' commands.
+
+Start-up matters here (``--help`` and ``list`` are run by hand): the heavy modules are imported by
+the command that needs them, not at the top.
+"""
 
 from __future__ import annotations
 
@@ -38,6 +42,9 @@ def _positive(text: str) -> float:
     return v
 
 
+LIST_KINDS = ("aus", "muscles", "expressions", "timelines", "faces")
+
+
 def _parser(plugins=None) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="facs-engine", description="Animate a human face from FACS action units.")
     p.add_argument("--version", action="version", version=f"facs-engine {__version__}")
@@ -59,10 +66,10 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="check data files; prints path:line:col: field: message for every problem")
     v.add_argument("paths", nargs="+", type=Path)
 
-    ls = sub.add_parser("list", help="list the library's AUs, muscles or expressions")
-    ls.add_argument("what", choices=["aus", "muscles", "expressions", "timelines", "faces"])
-    ls.add_argument("--face", help="face whose muscles to list")
-    ls.add_argument("--library", action="append", default=[], metavar="PATH")
+    ls = sub.add_parser("list", help="list the library's AUs, muscles, expressions, timelines or faces")
+    ls.add_argument("what", choices=LIST_KINDS, help="what to list: " + ", ".join(LIST_KINDS))
+    ls.add_argument("--face", help="face whose muscles to list: a name or a face file (default: the default face)")
+    ls.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
 
     s = sub.add_parser("schema", help="write the JSON Schemas of the data files")
     s.add_argument("--out", type=Path, default=Path("schema"), help="folder (default schema/)")
@@ -98,7 +105,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _plugins(folders):
-    from .api import default_plugins
+    from .plugins import default_plugins
 
     plugins = default_plugins()
     for folder in folders:
@@ -106,38 +113,19 @@ def _plugins(folders):
     return plugins
 
 
-def _face_arg(face: str | None, extra: list) -> str | None:
-    """A face given as a file joins the library; the rig then picks it by name."""
-    if face and face.endswith((".yaml", ".yml")):
-        from .yamlio import read_document
-
-        path = Path(face)
-        if not path.is_file():
-            raise FacsError(f"--face {face}: no such file")
-        extra.append(path)
-        tree = read_document(path).data
-        name = tree.get("face") if isinstance(tree, dict) else None
-        if not isinstance(name, str):
-            raise DataError.single(path, "not a face file (no 'face:' name)")
-        return name
-    return face
-
-
 def _run(args, plugins) -> int:
     if args.command == "render":
         from .api import render
 
-        extra = list(args.library)
-        face = _face_arg(args.face, extra)
         result = render(
             args.target,
             backend=args.backend,
             out=args.out,
-            face=face,
+            face=args.face,
             fps=args.fps,
             options=_settings(args.set),
             plugins=plugins,
-            extra_paths=extra,
+            extra_paths=args.library,
             progress=not args.quiet,
         )
         for w in result.warnings:
@@ -176,35 +164,45 @@ def _under(f: Path, p: Path) -> bool:
 
 
 def _list(args, plugins) -> int:
-    from .library import Library
+    from .library import load_library
+    from .targets import data_files, resolve_face
 
-    extra = list(args.library)
-    face = _face_arg(getattr(args, "face", None), extra)
-    lib = Library.load(extra, actuator_kinds=plugins.actuator_kinds())
+    lib = load_library([*args.library, *data_files(args.face)], plugins=plugins)
+    rows: list[tuple[str, ...]] = []
     if args.what == "aus":
         for n, au in lib.action_units().items():
             muscles = ", ".join(f"{m} {w:+g}" for m, w in au.muscles.items())
             rots = ", ".join(f"{k} {v:g} deg" for k, v in au.rotations.model_dump().items() if v)
-            print(f"AU{n:<3d} {au.name:28s} {'; '.join(x for x in (muscles, rots) if x)}")
+            rows.append((f"AU{n}", au.name, "; ".join(x for x in (muscles, rots) if x)))
     elif args.what == "muscles":
-        f = lib.face(face)
-        for name, mu in f.muscles.items():
+        for name, mu in resolve_face(args.face, lib).muscles.items():
             sides = "midline .L .R" if mu.side == "midline" else ".L .R"
-            print(
-                f"{name:32s} {sides:8s} kind={mu.kind} fibres={len(mu.fibres)} d={mu.max_stretch:g} "
-                f"a={mu.radius:g} rows={list(mu.block.rows)} cols={list(mu.block.cols)}"
-            )
+            rows.append((
+                name, sides, f"kind={mu.kind}", f"fibres={len(mu.fibres)}", f"d={mu.max_stretch:g}", f"a={mu.radius:g}",
+                f"rows={list(mu.block.rows)} cols={list(mu.block.cols)}",
+            ))  # fmt: skip
     elif args.what == "expressions":
         from .scheduler import canonical
 
         for name in sorted(lib.expressions):
             aus = canonical(lib.expression_aus(name))
-            print(f"{name:20s} " + (" + ".join(f"{k}:{v:g}" for k, v in aus.items()) or "(neutral)"))
+            rows.append((name, " + ".join(f"{k}:{v:g}" for k, v in aus.items()) or "(neutral)"))
     elif args.what == "timelines":
         for name, e in sorted(lib.timelines.items()):
-            print(f"{name:20s} {len(e.model.segments)} segment(s) at {e.model.fps:g} fps")
+            rows.append((name, f"{len(e.model.segments)} segment(s) at {e.model.fps:g} fps"))
     else:
         for name, e in sorted(lib.faces.items()):
             n, m = e.model.lattice.shape
-            print(f"{name:20s} {n}x{m} lattice, {len(e.model.muscles)} muscles  ({e.doc.path})")
+            rows.append((name, f"{n}x{m} lattice", f"{len(e.model.muscles)} muscles", f"({e.doc.path})"))
+    for line in columns(rows):
+        print(line)
     return 0
+
+
+def columns(rows: Sequence[Sequence[str]]) -> list[str]:
+    """Rows of cells as lines, every column but the last padded to its widest cell (long names
+    widen their column rather than push the rest of their line out of line)."""
+    if not rows:
+        return []
+    widths = [max(len(r[k]) for r in rows if k < len(r)) for k in range(max(len(r) for r in rows))]
+    return [" ".join(c.ljust(widths[k]) if k < len(r) - 1 else c for k, c in enumerate(r)).rstrip() for r in rows]

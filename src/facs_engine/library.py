@@ -9,12 +9,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Generic, Iterable, TypeVar
+from typing import TYPE_CHECKING, Generic, Iterable, TypeVar
 
 from pydantic import BaseModel
 
 from .checks import face_findings
-from .errors import DataError, Problem
+from .errors import DataError, FacsError, Problem
 from .intensity import AURef, parse_au_ref
 from .models.action_unit import ActionUnit
 from .models.expression import Apex, Expression, GoTo, Timeline
@@ -22,10 +22,22 @@ from .models.face import FaceRig
 from .suggest import did_you_mean
 from .yamlio import Document, read_document, validate
 
+if TYPE_CHECKING:
+    from .plugins import Plugins
+
 M = TypeVar("M", bound=BaseModel)
 
 KIND_KEYS: dict[str, type[BaseModel]] = {"face": FaceRig, "au": ActionUnit, "expression": Expression, "timeline": Timeline}
 DEFAULT_FACE = "default"
+
+
+def load_library(paths: Iterable[str | Path] = (), shipped: bool = True, plugins: Plugins | None = None) -> "Library":
+    """The shipped FACS library (unless ``shipped=False``) plus ``paths`` (files or folders), validated
+    and cross-checked; faces are checked against the actuator kinds of ``plugins`` (default: the
+    process-wide plugin manager). Raises DataError listing every problem."""
+    from .plugins import default_plugins
+
+    return Library.load(paths, shipped=shipped, actuator_kinds=(plugins or default_plugins()).actuator_kinds())
 
 
 def shipped_library_path() -> Path:
@@ -62,6 +74,8 @@ class Library:
     #: whether the shipped library came first.
     sources: tuple[Path, ...] = ()
     shipped: bool = True
+    #: The actuator kinds the faces were checked against (None: kinds not checked); :meth:`with_paths` reuses them.
+    actuator_kinds: dict | None = field(default=None, repr=False)
 
     # -- loading ---------------------------------------------------------------------------------
     @classmethod
@@ -72,7 +86,7 @@ class Library:
 
         Raises DataError listing every problem of every file, cross-references included.
         """
-        lib = cls(sources=tuple(Path(p) for p in paths), shipped=shipped)
+        lib = cls(sources=tuple(Path(p) for p in paths), shipped=shipped, actuator_kinds=actuator_kinds)
         problems: list[Problem] = []
         roots: list[list[Path]] = []
         if shipped:
@@ -213,8 +227,10 @@ class Library:
         return out
 
     def with_paths(self, paths: Iterable[str | Path], actuator_kinds: dict | None = None) -> "Library":
-        """This library re-loaded with more files or folders after its own (they override)."""
-        return Library.load([*self.sources, *paths], shipped=self.shipped, actuator_kinds=actuator_kinds)
+        """This library re-loaded with more files or folders after its own (they override); faces are
+        checked against ``actuator_kinds``, by default the ones this library was loaded with."""
+        kinds = self.actuator_kinds if actuator_kinds is None else actuator_kinds
+        return Library.load([*self.sources, *paths], shipped=self.shipped, actuator_kinds=kinds)
 
     # -- lookups ---------------------------------------------------------------------------------
     def face(self, name: str | None = None) -> FaceRig:
@@ -225,12 +241,8 @@ class Library:
             elif len(self.faces) == 1:
                 name = next(iter(self.faces))
             else:
-                from .errors import FacsError
-
                 raise FacsError(f"no face named {DEFAULT_FACE!r}; pass --face (faces: {', '.join(sorted(self.faces)) or 'none'})")
         if name not in self.faces:
-            from .errors import FacsError
-
             raise FacsError(f"unknown face {name!r}" + did_you_mean(name, self.faces))
         return self.faces[name].model
 
@@ -239,8 +251,6 @@ class Library:
 
     def expression_aus(self, name: str) -> dict[AURef, float]:
         """An expression's AU intensities with ``based_on`` merged (bases first, later wins, own AUs last)."""
-        from .errors import FacsError
-
         if name not in self.expressions:
             raise FacsError(f"unknown expression {name!r}" + did_you_mean(name, self.expressions))
         ex = self.expressions[name].model

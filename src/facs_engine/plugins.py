@@ -1,7 +1,13 @@
-"""The plugin manager: entry points (group ``facs_engine``), plugin folders, and the registries they fill."""
+"""The plugin manager: entry points (group ``facs_engine``), plugin folders, and the registries they fill.
+
+:func:`default_plugins` is the process-wide manager (entry points are loaded once per process), as
+llm keeps its own. The core's own plugins (:data:`BUILTIN_PLUGINS`) register through the same hooks
+as third-party ones.
+"""
 
 from __future__ import annotations
 
+import importlib
 import importlib.metadata
 import importlib.util
 import sys
@@ -15,6 +21,19 @@ from . import hookspecs
 from .errors import FacsError
 
 ENTRY_POINT_GROUP = "facs_engine"
+
+#: The core's plugin modules (as llm lists its default plugins): actuator kinds, the ``subdivide`` command.
+BUILTIN_PLUGINS = ("facs_engine.actuators", "facs_engine.subdivision_cli")
+
+_DEFAULT: Plugins | None = None
+
+
+def default_plugins() -> Plugins:
+    """The process-wide plugin manager (entry points loaded on first use, once)."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = Plugins()
+    return _DEFAULT
 
 
 @dataclass(frozen=True)
@@ -31,15 +50,10 @@ class Plugins:
     def __init__(self, entry_points: bool = True):
         self.pm = pluggy.PluginManager(ENTRY_POINT_GROUP)
         self.pm.add_hookspecs(hookspecs)
-        from . import actuators, subdivision_cli
-
+        self._sources: dict[str, str] = {}
         # The core's own plugins register through the same hooks as everyone else's.
-        self.pm.register(actuators, name="facs_engine.actuators")
-        self.pm.register(subdivision_cli, name="facs_engine.subdivision_cli")
-        self._sources: dict[str, str] = {
-            "facs_engine.actuators": "built-in (facs_engine.actuators)",
-            "facs_engine.subdivision_cli": "built-in (facs_engine.subdivision_cli)",
-        }
+        for module_name in BUILTIN_PLUGINS:
+            self.register(importlib.import_module(module_name), name=module_name, source=f"built-in ({module_name})")
         #: Entry points that failed to import: name -> why. Reported by ``facs-engine backends``.
         self.broken: dict[str, str] = {}
         if entry_points:

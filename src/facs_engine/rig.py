@@ -7,6 +7,8 @@ so it is compiled once into a sparse operator; a frame costs one sparse product 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,6 +24,10 @@ from .models.action_unit import CHANNELS, ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
 from .suggest import did_you_mean
 from .transforms import axis_angle_matrix, rotate_weighted, rotation_axis_angle
+
+if TYPE_CHECKING:
+    from .library import Library
+    from .plugins import Plugins
 
 _MIRROR = np.array([-1.0, 1.0, 1.0])
 
@@ -56,7 +62,7 @@ class Rig:
 
     def __init__(self, face: FaceRig, aus: dict[int, ActionUnit], actuator_kinds: dict | None = None):
         if actuator_kinds is None:
-            from .api import default_plugins  # the process's plugin manager: entry points load once
+            from .plugins import default_plugins  # the process's plugin manager: entry points load once
 
             actuator_kinds = default_plugins().actuator_kinds()
         if face.subdivision:
@@ -281,6 +287,38 @@ class Rig:
             raise FacsError(f"unknown landmark {name!r}" + did_you_mean(base, self.face.landmarks))
         lm = self.face.landmarks[base]
         return vertices[self.mesh.skin.index(lm.row, lm.col, side or LEFT)]
+
+
+def load_rig(
+    face: str | Path | FaceRig | None = None,
+    library: Library | None = None,
+    *,
+    aus: Mapping[int, ActionUnit] | None = None,
+    plugins: Plugins | None = None,
+) -> Rig:
+    """Compile a face against AUs; the one way code builds a rig.
+
+    Parameters
+    ----------
+    face : a face name or face .yaml file (see :func:`facs_engine.targets.resolve_face`), a
+        validated FaceRig, or None (the library's default face).
+    library : where a face name is looked up and the AUs come from; default: the shipped library,
+        loaded only when ``face`` or ``aus`` needs it.
+    aus : AU number -> ActionUnit, instead of the library's AUs.
+    plugins : the plugin manager whose actuator kinds compile the muscles (default: the process's).
+    """
+    from .plugins import default_plugins
+
+    plugins = plugins or default_plugins()
+    if library is None and not (isinstance(face, FaceRig) and aus is not None):
+        from .library import load_library
+
+        library = load_library(plugins=plugins)
+    if not isinstance(face, FaceRig):
+        from .targets import resolve_face
+
+        face = resolve_face(face, library)
+    return Rig(face, dict(library.action_units() if aus is None else aus), plugins.actuator_kinds())
 
 
 def neck_weights(mesh: FaceMesh, face: FaceRig) -> np.ndarray:

@@ -16,11 +16,13 @@ import os
 import re
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import FacsError
 from .hookspecs import hookimpl
-from .models.face import FaceRig, SubdivisionStep
+
+if TYPE_CHECKING:
+    from .models.face import FaceRig
 
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 _RESERVED = {"true", "false", "null", "yes", "no", "on", "off", "~", "-", ".inf", ".nan"}
@@ -58,32 +60,13 @@ def parse_range(text: str | None, what: str) -> tuple[int, int] | None:
     return first, last
 
 
-def load_face(spec: str, library_paths: list | None = None) -> tuple[FaceRig, str]:
-    """A face by library name or file path, validated and checked; returns (face, where it came from)."""
-    from .library import Library
-
-    path = Path(spec)
-    if spec.endswith((".yaml", ".yml")) or path.is_file():
-        if not path.is_file():
-            raise FacsError(f"{spec}: no such file")
-        from .api import default_plugins
-
-        lib = Library.load([path, *(library_paths or [])], shipped=False, actuator_kinds=default_plugins().actuator_kinds())
-        faces = [e for e in lib.faces.values() if e.doc.path.resolve() == path.resolve()]
-        if not faces:
-            raise FacsError(f"{spec}: not a face file (no 'face:' name)")
-        return faces[0].model, str(path)
-    from .api import load_library
-
-    lib = load_library(library_paths or [])
-    face = lib.face(spec)
-    return face, str(lib.faces[face.face].doc.path)
-
-
 def run_subdivide(args) -> int:
     """Run ``facs-engine subdivide``; returns the exit status. User errors raise FacsError."""
     from .checks import face_findings
+    from .library import load_library
+    from .models.face import SubdivisionStep
     from .subdivision import refine
+    from .targets import data_files, names_file, resolve_face
 
     rows = parse_range(args.rows, "rows")
     cols = parse_range(args.cols, "cols")
@@ -95,7 +78,11 @@ def run_subdivide(args) -> int:
     name = args.name or out.stem
     if not _NAME.match(name):
         raise FacsError(f"face name {name!r} (from {'--name' if args.name else 'the output file name'}): use letters, digits, _ . -")
-    face, source = load_face(args.face, list(getattr(args, "library", []) or []))
+    # A face file is refined on its own: the shipped library is not needed to read it.
+    extra = [*(getattr(args, "library", None) or []), *data_files(args.face)]
+    library = load_library(extra, shipped=not names_file(args.face))
+    face = resolve_face(args.face, library)
+    source = library.faces[face.face].doc.path
     n, m = face.lattice.shape
     for what, r, size in (("rows", rows, n), ("cols", cols, m)):
         if r is not None and r[1] >= size:

@@ -21,7 +21,7 @@ from facs_engine.api import load_library, render  # noqa: E402
 from facs_engine.errors import FacsError  # noqa: E402
 from facs_engine.intensity import parse_au_list  # noqa: E402
 from facs_engine.plugins import Plugins  # noqa: E402
-from facs_engine.rig import Rig  # noqa: E402
+from facs_engine.rig import load_rig  # noqa: E402
 from facs_engine.scheduler import Scheduler  # noqa: E402
 from facs_engine_plugins import headless  # noqa: E402
 from facs_engine_plugins.gl_context import create_context  # noqa: E402
@@ -156,8 +156,6 @@ def _tiny(tmp_path_factory):
     from conftest import TINY_FILES, tiny_face_dict  # tests/conftest.py: the tiny face and its library
     from ruamel.yaml import YAML
 
-    from facs_engine.library import Library
-
     root = tmp_path_factory.mktemp("tinylib")
     (root / "faces").mkdir()
     face = tiny_face_dict()
@@ -168,8 +166,9 @@ def _tiny(tmp_path_factory):
         p = root / rel
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_text(text)
-    lib = Library.load([root], shipped=False, actuator_kinds=Plugins(entry_points=False).actuator_kinds())
-    rig = Rig(lib.face("tiny"), lib.action_units(), Plugins(entry_points=False).actuator_kinds())
+    builtin = Plugins(entry_points=False)
+    lib = load_library([root], shipped=False, plugins=builtin)
+    rig = load_rig("tiny", lib, plugins=builtin)
     return lib, rig, root
 
 

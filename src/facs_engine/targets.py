@@ -1,0 +1,153 @@
+"""What a user names, as what the engine poses: faces and render targets.
+
+A *target* is a timeline name, an expression name, inline AUs (``"AU6+AU12C"``), a data file (an
+expression or timeline ``.yaml``), or None (the neutral face). A *face* is a face name, a face
+``.yaml`` file, or None (the library's default face). The CLI, the Python API, ``subdivide`` and the
+viewer all resolve what they are given here, so the four accept the same things.
+
+A name that ends in a file suffix is a file. Target files are read by :data:`TARGET_FILE_READERS`,
+one reader per suffix (capture tables join it with theirs). A file need not be part of the library it
+is resolved against: it is then loaded with it, so it may name the library's expressions and AUs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Callable
+
+from .errors import FacsError
+from .intensity import looks_like_au_list, parse_au_list
+from .suggest import did_you_mean
+
+if TYPE_CHECKING:
+    from .library import Library
+    from .models.face import FaceRig
+    from .scheduler import State
+
+#: Suffixes of the library's data files (faces, AUs, expressions, timelines).
+DATA_FILE_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(frozen=True)
+class Target:
+    """What to render: a name, the AU intensities of every frame, and the fps."""
+
+    name: str
+    states: list[State]
+    fps: float
+    kind: str  # "timeline", "expression" or "aus"
+
+
+#: suffix -> reader(path, library, fps) of a target file. A reader may assume the file exists.
+TargetFileReader = Callable[[Path, "Library", "float | None"], Target]
+
+
+def names_file(spec: str | Path | None) -> bool:
+    """Whether a face or target argument names a file: a Path, or text ending in a known suffix."""
+    if spec is None:
+        return False
+    if isinstance(spec, Path):
+        return True
+    suffix = Path(spec).suffix.lower()
+    return suffix in DATA_FILE_SUFFIXES or suffix in TARGET_FILE_READERS
+
+
+def data_files(*specs: str | Path | None) -> list[Path]:
+    """The library data files among face and target arguments, each checked to exist.
+
+    Loading them with the library (before resolving) lets the library's cross-checks see them, e.g.
+    user AU files that drive the muscles of a user's face file.
+    """
+    out = []
+    for spec in specs:
+        if names_file(spec) and Path(spec).suffix.lower() in DATA_FILE_SUFFIXES:
+            out.append(_existing(spec))
+    return out
+
+
+def resolve_face(face: str | Path | None, library: Library) -> FaceRig:
+    """The face named by a face name of ``library``, a face file, or None (the default face)."""
+    if not names_file(face):
+        return library.face(face)  # type: ignore[arg-type]
+    path = _existing(face)  # type: ignore[arg-type]
+    library = with_file(library, path)
+    for entry in library.faces.values():
+        if _same(entry.doc.path, path):
+            return entry.model
+    raise FacsError(f"{path}: not a face file (no 'face:' name)")
+
+
+def resolve_target(target: str | Path | None, library: Library, fps: float | None = None) -> Target:
+    """The frames of a timeline name, an expression name, inline AUs, a target file, or None (neutral).
+
+    A timeline wins over an expression of the same name; ``fps`` overrides a timeline's own.
+    """
+    if target is None:
+        return Target("neutral", [{}], fps or 24.0, "expression")
+    if names_file(target):
+        path = _existing(target)
+        reader = TARGET_FILE_READERS.get(path.suffix.lower())
+        if reader is None:
+            known = ", ".join(sorted(TARGET_FILE_READERS))
+            raise FacsError(f"{path}: not a target file (known suffixes: {known})")
+        return reader(path, library, fps)
+    target = str(target)
+    if target in library.timelines:
+        return _timeline(target, library, fps)
+    if target in library.expressions:
+        return _expression(target, library, fps)
+    if looks_like_au_list(target):
+        aus = parse_au_list(target)
+        return Target("_".join(str(k) for k in aus), [aus], fps or 24.0, "aus")
+    names = list(library.timelines) + list(library.expressions)
+    raise FacsError(
+        f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names)
+    )
+
+
+def with_file(library: Library, path: Path) -> Library:
+    """``library`` if it holds the data file ``path``, else ``library`` re-loaded with it (it overrides)."""
+    if any(_same(f, path) for f in library.files):
+        return library
+    return library.with_paths([path])
+
+
+# -- target files ------------------------------------------------------------------------------------
+def _data_file_target(path: Path, library: Library, fps: float | None) -> Target:
+    """An expression or timeline file, resolved with the library it is loaded into."""
+    library = with_file(library, path)
+    for name, entry in library.timelines.items():
+        if _same(entry.doc.path, path):
+            return _timeline(name, library, fps)
+    for name, entry in library.expressions.items():
+        if _same(entry.doc.path, path):
+            return _expression(name, library, fps)
+    raise FacsError(f"{path}: not an expression or timeline file")
+
+
+TARGET_FILE_READERS: dict[str, TargetFileReader] = {suffix: _data_file_target for suffix in DATA_FILE_SUFFIXES}
+
+
+# -- helpers -----------------------------------------------------------------------------------------
+def _timeline(name: str, library: Library, fps: float | None) -> Target:
+    from .scheduler import plan
+
+    timeline = library.timelines[name].model
+    rate = fps or timeline.fps
+    return Target(name, plan(timeline, library, rate), rate, "timeline")
+
+
+def _expression(name: str, library: Library, fps: float | None) -> Target:
+    return Target(name, [library.expression_aus(name)], fps or 24.0, "expression")
+
+
+def _existing(spec: str | Path) -> Path:
+    path = Path(spec)
+    if not path.is_file():
+        raise FacsError(f"{spec}: no such file")
+    return path
+
+
+def _same(a: Path, b: Path) -> bool:
+    return Path(a).resolve() == Path(b).resolve()
