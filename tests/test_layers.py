@@ -1,0 +1,132 @@
+"""The core's import layers, read statically from the source (lazy imports inside functions count).
+
+* The core (``src/facs_engine``) never imports GL or window libraries, nor the back ends' package.
+* The data and compile layers (models, actuators, library, rig, plugins, targets, the ``subdivide``
+  command) never reach the facade (``api``) or the command line (``cli``), directly or through
+  other core modules: the facade sits on top of them, not beside them.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+import facs_engine
+import facs_engine.actuators
+from facs_engine.plugins import BUILTIN_PLUGINS
+
+SRC = Path(facs_engine.__file__).parent
+FORBIDDEN_IN_CORE = {"moderngl", "glfw", "imgui_bundle", "facs_engine_plugins"}
+TOP = {"facs_engine.api", "facs_engine.cli", "facs_engine.__main__"}
+LOWER = ["facs_engine.models", "facs_engine.actuators", "facs_engine.library", "facs_engine.rig", "facs_engine.plugins",
+         "facs_engine.targets", "facs_engine.subdivision_cli", "facs_engine.scheduler"]  # fmt: skip
+
+
+def module_name(path: Path) -> str:
+    rel = path.relative_to(SRC.parent).with_suffix("")
+    parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+    return ".".join(parts)
+
+
+def _executed(tree: ast.AST):
+    """Every node except those under ``if TYPE_CHECKING:`` (annotations only; never run)."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            todo.extend(node.orelse)
+            continue
+        todo.extend(ast.iter_child_nodes(node))
+
+
+def imports(source: str, module: str, is_package: bool = False) -> set[str]:
+    """Absolute names of every module ``source`` imports anywhere (relative imports resolved)."""
+    package = module if is_package else module.rpartition(".")[0]
+    out: set[str] = set()
+    for node in _executed(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - (node.level - 1)]
+                prefix = ".".join(base + ([node.module] if node.module else []))
+            else:
+                prefix = node.module or ""
+            out.add(prefix)
+            # ``from . import x`` and ``from .pkg import sub`` may name modules: keep both readings.
+            out.update(f"{prefix}.{a.name}" for a in node.names)
+    return out
+
+
+def core_graph() -> dict[str, set[str]]:
+    graph = {}
+    for path in sorted(SRC.rglob("*.py")):
+        name = module_name(path)
+        graph[name] = imports(path.read_text(encoding="utf-8"), name, path.name == "__init__.py")
+    # plugins.py imports its built-in plugin modules by name (importlib), as llm does.
+    graph["facs_engine.plugins"] |= set(BUILTIN_PLUGINS)
+    # Packages whose attributes are imported on first use (PEP 562): ``from facs_engine import render``
+    # imports facs_engine.api.
+    for package in (facs_engine, facs_engine.actuators):
+        for attr, mod in package._EXPORTS.items():
+            graph[f"{package.__name__}.{attr}"] = {f"{package.__name__}.{mod}"}
+    return graph
+
+
+def reachable(graph: dict[str, set[str]], start: str) -> dict[str, str]:
+    """Core modules reachable from ``start`` -> the module that imports each (for the message)."""
+    seen = {start: ""}
+    todo = [start]
+    while todo:
+        mod = todo.pop()
+        for dep in graph.get(mod, ()):
+            if dep in graph and dep not in seen:
+                seen[dep] = mod
+                todo.append(dep)
+    return seen
+
+
+def chain(seen: dict[str, str], end: str) -> str:
+    path = [end]
+    while seen[path[-1]]:
+        path.append(seen[path[-1]])
+    return " <- ".join(path)
+
+
+def test_the_import_reader_resolves_relative_and_lazy_imports():
+    src = "from .api import render\nfrom . import cli\ndef f():\n    import moderngl\n    from ..rig import Rig\n"
+    found = imports(src, "facs_engine.models.face")
+    assert {"facs_engine.models.api", "facs_engine.models.cli", "moderngl", "facs_engine.rig"} <= found
+    typing_only = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .api import X\nelse:\n    import glfw\n"
+    assert "glfw" in imports(typing_only, "facs_engine.m") and "facs_engine.api" not in imports(typing_only, "facs_engine.m")
+    assert "facs_engine.actuators.base" in imports("from .base import X", "facs_engine.actuators", is_package=True)
+
+
+def test_the_core_never_imports_gl_or_the_back_ends():
+    bad = {
+        f"{mod} imports {dep}"
+        for mod, deps in core_graph().items()
+        for dep in deps
+        if dep.split(".")[0] in FORBIDDEN_IN_CORE
+    }
+    assert not bad, sorted(bad)
+
+
+@pytest.mark.parametrize("start", LOWER)
+def test_lower_layers_never_reach_the_api_or_the_cli(start):
+    graph = core_graph()
+    starts = [m for m in graph if m == start or m.startswith(start + ".")]
+    assert starts, f"no module {start}"
+    for s in starts:
+        seen = reachable(graph, s)
+        hits = [chain(seen, m) for m in TOP if m in seen]
+        assert not hits, hits
+
+
+def test_the_graph_sees_a_reach_through_another_module():
+    graph = {"a.low": {"a.mid"}, "a.mid": {"a.api"}, "a.api": set()}
+    assert chain(reachable(graph, "a.low"), "a.api") == "a.api <- a.mid <- a.low"
