@@ -500,7 +500,7 @@ def muscles(P: np.ndarray) -> dict:
         "fibres": [fib(dao, corner)],
         "max_stretch": 0.2, "radius": 2.0, "block": block("upper_lip_border", "chin", 2, 14)}
     # ---- the rest of the FACS inventory ------------------------------------------------------
-    # Eyelids (AU5, 7, 41-46, 63/64): the lids turn about the eyeball centre (plugins/eyelid.py),
+    # Eyelids (AU5, 7, 41-46, 63/64): the lids turn about the eyeball centre (facs_engine/actuators/eyelid.py),
     # so the lid slides over the globe instead of cutting into it. Row weights run from the block's
     # first row: the tarsal plate, the margin and the conjunctiva behind it turn rigidly (1.0), the
     # lid skin toward the brow / cheek and the socket behind the globe follow less.
@@ -573,7 +573,7 @@ def muscles(P: np.ndarray) -> dict:
     mus["platysma"] = {
         "fibres": [fib(_inward(at("submental_1", 8), 0.4), corner)],
         "max_stretch": 0.2, "radius": 2.0, "block": block("upper_vermilion", "menton", 1, 16)}
-    # AU18/22/23/24/28: orbicularis oris as Waters' elliptical sphincter (plugins/sphincter.py),
+    # AU18/22/23/24/28: orbicularis oris as Waters' elliptical sphincter (facs_engine/actuators/sphincter.py),
     # centred on the lip contact at the midline. The main ring tightens toward the lip line and
     # narrows the mouth (c < 0; c > 0 relaxes it: lips part, AU25); the marginal part on the red of
     # the lips rolls them in and back (c < 0, AU28) or everts and pushes them out (c > 0, AU22);
