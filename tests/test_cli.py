@@ -126,3 +126,38 @@ def test_render_a_file_target_keeps_the_given_library(tiny_library, tmp_path):
     tl.write_text("schema_version: 1\ntimeline: quick\nsegments:\n  - {to: grin, over: 0.25}\n")  # grin is in tiny only
     result = render(str(tl), out=tmp_path / "o", face="tiny", library=tiny_library, progress=False)
     assert result.frames == 6
+
+
+def test_list_help_names_every_listing(capsys):
+    from facs_engine.cli import LISTINGS
+
+    assert main(["list", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert all(what in out for what in LISTINGS) and set(LISTINGS) == {"aus", "muscles", "expressions", "timelines", "faces"}
+
+
+def test_list_columns_line_up_whatever_the_name_length(tiny_library_dir, capsys):
+    long = "a_rather_long_expression_name_for_columns"
+    (tiny_library_dir / "expressions" / "long.yaml").write_text(f"schema_version: 1\nexpression: {long}\naus: {{AU4: 0.5}}\n")
+    assert main(["list", "expressions", "--library", str(tiny_library_dir)]) == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.split()[0] in (long, "grin", "grin_open")]
+    assert len(lines) == 3
+    for line in lines:  # the AU column starts one space after the longest name, on every line
+        after_name = line[len(line.split()[0]):]
+        assert len(line) - len(after_name.lstrip()) == len(long) + 1, line
+
+
+def test_columns_pad_all_but_the_last():
+    from facs_engine.cli import columns
+
+    assert columns([("a", "bb", "c"), ("ccc", "d", "eeeee")]) == ["a   bb c", "ccc d  eeeee"]
+    assert columns([]) == []
+
+
+def test_list_aus_reads_no_face_file(tiny_library_dir, capsys):
+    # A broken face does not stop `list aus` (it parses only AU files); `list faces` reports it.
+    (tiny_library_dir / "faces" / "broken.yaml").write_text("schema_version: 1\nface: broken\nlattice: 3\n")
+    assert main(["list", "aus", "--library", str(tiny_library_dir)]) == 0
+    assert "Jaw Drop" in capsys.readouterr().out
+    assert main(["list", "faces", "--library", str(tiny_library_dir)]) != 0
+    assert "broken.yaml" in capsys.readouterr().err

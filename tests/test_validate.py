@@ -124,3 +124,27 @@ def test_shipped_library_validates(capsys):
 
     assert main(["validate", str(shipped_library_path())]) == 0
     assert "valid" in capsys.readouterr().out
+
+
+def test_a_library_of_some_kinds_skips_the_other_files_unparsed(tiny_library_dir):
+    from facs_engine.errors import DataError
+    from facs_engine.library import Library
+
+    (tiny_library_dir / "faces" / "bad.yaml").write_text("face: bad\nlattice: [unclosed\n")  # bad YAML, not parsed
+    lib = Library.load([tiny_library_dir], shipped=False, only={"au"})
+    assert sorted(lib.aus) == [1, 2, 4, 26] and not lib.faces and not lib.expressions
+    timelines = Library.load([tiny_library_dir], shipped=False, only={"timeline"})
+    assert set(timelines.expressions) == {"grin", "grin_open"} and timelines.aus  # what timelines refer to
+    with pytest.raises(DataError, match="bad.yaml"):
+        Library.load([tiny_library_dir], shipped=False, only={"face"})
+
+
+def test_a_file_whose_kind_does_not_show_is_parsed_and_checked(tiny_library_dir):
+    from facs_engine.errors import DataError
+    from facs_engine.library import Library
+
+    (tiny_library_dir / "odd.yaml").write_text("{expression: odd, aus: {AU99: 1}}\n")  # flow style: kind unclear
+    with pytest.raises(DataError, match="unknown AU AU99"):
+        Library.load([tiny_library_dir], shipped=False, only={"au"})
+    with pytest.raises(ValueError, match="unknown kinds"):
+        Library.load([tiny_library_dir], shipped=False, only={"aus"})

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, ClassVar, Iterable
+from typing import TYPE_CHECKING, Any, ClassVar, Iterable
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .errors import FacsError
-from .frame import Frame, SequenceInfo
+
+if TYPE_CHECKING:
+    from .frame import Frame, SequenceInfo
 
 
 class NoOptions(BaseModel):

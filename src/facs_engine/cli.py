@@ -7,6 +7,7 @@ the command that needs them, not at the top.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -42,7 +43,9 @@ def _positive(text: str) -> float:
     return v
 
 
-LIST_KINDS = ("aus", "muscles", "expressions", "timelines", "faces")
+#: What ``list`` lists -> the kind of data file it reads (each listing parses only those files and the
+#: ones they refer to: the faces' lattices are the bulk of the library, and ``list aus`` needs none).
+LISTINGS = {"aus": "au", "muscles": "face", "expressions": "expression", "timelines": "timeline", "faces": "face"}
 
 
 def _parser(plugins=None) -> argparse.ArgumentParser:
@@ -50,8 +53,6 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"facs-engine {__version__}")
     p.add_argument("--plugins-dir", action="append", default=[], metavar="DIR", help="load plugins from *.py in DIR")
     sub = p.add_subparsers(dest="command", required=True)
-    if plugins is not None:
-        plugins.pm.hook.register_commands(subparsers=sub)
 
     r = sub.add_parser("render", help="render a timeline, an expression or inline AUs to a back end")
     r.add_argument("target", nargs="?", help="timeline or expression name, a .yaml file, or AUs like 'AU6+AU12C'")
@@ -67,7 +68,7 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     v.add_argument("paths", nargs="+", type=Path)
 
     ls = sub.add_parser("list", help="list the library's AUs, muscles, expressions, timelines or faces")
-    ls.add_argument("what", choices=LIST_KINDS, help="what to list: " + ", ".join(LIST_KINDS))
+    ls.add_argument("what", choices=list(LISTINGS), metavar="WHAT", help="one of: " + ", ".join(LISTINGS))
     ls.add_argument("--face", help="face whose muscles to list: a name or a face file (default: the default face)")
     ls.add_argument("--library", action="append", default=[], metavar="PATH", help="extra data files or folders")
 
@@ -75,6 +76,8 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     s.add_argument("--out", type=Path, default=Path("schema"), help="folder (default schema/)")
 
     sub.add_parser("backends", help="list the output back ends found, with where each came from")
+    if plugins is not None:  # built-in plugins' commands (subdivide) and third parties' (view, ...)
+        plugins.pm.hook.register_commands(subparsers=sub)
     return p
 
 
@@ -102,6 +105,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("facs-engine: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (`facs-engine list aus | head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so the exit's flush cannot fail
+        return 141
 
 
 def _plugins(folders):
@@ -167,7 +173,7 @@ def _list(args, plugins) -> int:
     from .library import load_library
     from .targets import data_files, resolve_face
 
-    lib = load_library([*args.library, *data_files(args.face)], plugins=plugins)
+    lib = load_library([*args.library, *data_files(args.face)], plugins=plugins, only={LISTINGS[args.what]})
     rows: list[tuple[str, ...]] = []
     if args.what == "aus":
         for n, au in lib.action_units().items():

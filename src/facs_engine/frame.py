@@ -5,11 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-import numpy as np
-
-from .face_mesh import FaceMesh
-
 if TYPE_CHECKING:  # only for annotations: back ends receive the objects, the module needs no import
+    import numpy as np
+
+    from .face_mesh import FaceMesh
     from .library import Library
     from .rig import Rig
 

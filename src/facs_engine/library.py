@@ -7,6 +7,7 @@ identifying key: ``face:``, ``au:``, ``expression:`` or ``timeline:``.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Generic, Iterable, TypeVar
@@ -20,7 +21,7 @@ from .models.action_unit import ActionUnit
 from .models.expression import Apex, Expression, GoTo, Timeline
 from .models.face import FaceRig
 from .suggest import did_you_mean
-from .yamlio import Document, read_document, validate
+from .yamlio import Document, parse_document, read_text, validate
 
 if TYPE_CHECKING:
     from .plugins import Plugins
@@ -28,16 +29,26 @@ if TYPE_CHECKING:
 M = TypeVar("M", bound=BaseModel)
 
 KIND_KEYS: dict[str, type[BaseModel]] = {"face": FaceRig, "au": ActionUnit, "expression": Expression, "timeline": Timeline}
+#: The kinds whose names a kind's files refer to (an AU's muscles are checked only when faces are loaded).
+REFERS_TO = {"face": (), "au": (), "expression": ("au", "expression"), "timeline": ("expression", "au")}
+#: A block-style data file's identifying key is a top-level key, at the start of a line.
+_TOP_LEVEL_KIND = re.compile(r"^(face|au|expression|timeline)[ \t]*:", re.MULTILINE)
 DEFAULT_FACE = "default"
 
 
-def load_library(paths: Iterable[str | Path] = (), shipped: bool = True, plugins: Plugins | None = None) -> "Library":
+def load_library(
+    paths: Iterable[str | Path] = (),
+    shipped: bool = True,
+    plugins: Plugins | None = None,
+    only: Iterable[str] | None = None,
+) -> "Library":
     """The shipped FACS library (unless ``shipped=False``) plus ``paths`` (files or folders), validated
     and cross-checked; faces are checked against the actuator kinds of ``plugins`` (default: the
-    process-wide plugin manager). Raises DataError listing every problem."""
+    process-wide plugin manager); ``only`` as in :meth:`Library.load`. Raises DataError listing every problem."""
     from .plugins import default_plugins
 
-    return Library.load(paths, shipped=shipped, actuator_kinds=(plugins or default_plugins()).actuator_kinds())
+    kinds = (plugins or default_plugins()).actuator_kinds()
+    return Library.load(paths, shipped=shipped, actuator_kinds=kinds, only=only)
 
 
 def shipped_library_path() -> Path:
@@ -76,17 +87,27 @@ class Library:
     shipped: bool = True
     #: The actuator kinds the faces were checked against (None: kinds not checked); :meth:`with_paths` reuses them.
     actuator_kinds: dict | None = field(default=None, repr=False)
+    #: The kinds of file read (None: all); see :meth:`load`.
+    only: frozenset[str] | None = None
 
     # -- loading ---------------------------------------------------------------------------------
     @classmethod
     def load(
-        cls, paths: Iterable[str | Path] = (), shipped: bool = True, actuator_kinds: dict | None = None
+        cls,
+        paths: Iterable[str | Path] = (),
+        shipped: bool = True,
+        actuator_kinds: dict | None = None,
+        only: Iterable[str] | None = None,
     ) -> "Library":
         """Read the shipped library (unless ``shipped=False``) and then ``paths`` (files or folders).
 
-        Raises DataError listing every problem of every file, cross-references included.
+        ``only`` (e.g. ``{"au"}``) reads just the files of those kinds and of the kinds they refer to
+        (:data:`REFERS_TO`); the others are skipped unparsed when their identifying key shows at the
+        start of a line, so ``facs-engine list aus`` does not parse the faces' lattices.
+        Raises DataError listing every problem of every file read, cross-references included.
         """
-        lib = cls(sources=tuple(Path(p) for p in paths), shipped=shipped, actuator_kinds=actuator_kinds)
+        wanted = None if only is None else _with_references(only)
+        lib = cls(sources=tuple(Path(p) for p in paths), shipped=shipped, actuator_kinds=actuator_kinds, only=wanted)
         problems: list[Problem] = []
         roots: list[list[Path]] = []
         if shipped:
@@ -108,7 +129,12 @@ class Library:
         return lib
 
     def _add(self, path: Path, root: int, problems: list[Problem]) -> None:
-        doc = read_document(path)
+        text = read_text(path)
+        if self.only is not None:
+            found = set(_TOP_LEVEL_KIND.findall(text))
+            if len(found) == 1 and not found <= self.only:
+                return  # a file of a kind not asked for; anything unclear is parsed and checked below
+        doc = parse_document(text, path)
         self.files.append(path)
         tree = doc.data
         if not isinstance(tree, dict):
@@ -230,7 +256,7 @@ class Library:
         """This library re-loaded with more files or folders after its own (they override); faces are
         checked against ``actuator_kinds``, by default the ones this library was loaded with."""
         kinds = self.actuator_kinds if actuator_kinds is None else actuator_kinds
-        return Library.load([*self.sources, *paths], shipped=self.shipped, actuator_kinds=kinds)
+        return Library.load([*self.sources, *paths], shipped=self.shipped, actuator_kinds=kinds, only=self.only)
 
     # -- lookups ---------------------------------------------------------------------------------
     def face(self, name: str | None = None) -> FaceRig:
@@ -263,6 +289,16 @@ class Library:
     def target_aus(self, target: str | dict[str, float]) -> dict[AURef, float]:
         """A segment target (expression name or AU mapping) as AU intensities."""
         return self.expression_aus(target) if isinstance(target, str) else aus_from_keys(target)
+
+
+def _with_references(only: Iterable[str]) -> frozenset[str]:
+    wanted = set(only)
+    unknown = wanted - set(KIND_KEYS)
+    if unknown:
+        raise ValueError(f"unknown kinds of file {sorted(unknown)} (kinds: {', '.join(KIND_KEYS)})")
+    for kind in list(wanted):
+        wanted.update(REFERS_TO[kind])
+    return frozenset(wanted)
 
 
 def aus_from_keys(aus: dict[str, float]) -> dict[AURef, float]:

@@ -6,11 +6,14 @@ On a crease row (the upper-lid edge) a vertex averages only the two quads of the
 
 from __future__ import annotations
 
-import numpy as np
-import scipy.sparse as sp
+from typing import TYPE_CHECKING
 
-from .lattice import SkinTopology
-from .operator import _csr_matvec
+import numpy as np
+
+if TYPE_CHECKING:  # scipy is imported when a normal computation is compiled (back ends import this module early)
+    import scipy.sparse as sp
+
+    from .lattice import SkinTopology
 
 
 def face_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -23,6 +26,8 @@ def face_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 def incidence(n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=()) -> sp.csr_matrix:
     """(V, T) float32 matrix summing each vertex's adjacent face normals, honouring crease rows."""
+    import scipy.sparse as sp
+
     T = len(triangles)
     rows = triangles.ravel()
     cols = np.repeat(np.arange(T), 3)
@@ -82,6 +87,8 @@ class VertexNormals:
 
 
 def _matvec(A: sp.csr_matrix, x: np.ndarray) -> np.ndarray:
+    from .operator import _csr_matvec
+
     if _csr_matvec is None:  # pragma: no cover
         return A @ x
     y = np.zeros(A.shape[0], dtype=np.float32)

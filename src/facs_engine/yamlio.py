@@ -82,14 +82,18 @@ def _has_value_pos(node: CommentedMap, key: Any) -> bool:
 
 def read_document(path: str | Path) -> Document:
     """Parse one YAML file. Raises DataError (located) for unreadable or malformed files."""
+    return parse_document(read_text(path), path)
+
+
+def read_text(path: str | Path) -> str:
+    """A data file's text (UTF-8). Raises DataError for a missing or unreadable file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise DataError.single(path, "no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise DataError.single(path, f"cannot read: {exc}") from None
-    return parse_document(text, path)
 
 
 def parse_document(text: str, path: str | Path = "<string>") -> Document:
