@@ -23,7 +23,7 @@ from .operator import DisplacementOperator
 from .models.action_unit import CHANNELS, ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
 from .suggest import did_you_mean
-from .transforms import axis_angle_matrix, rotate_weighted, rotation_axis_angle
+from .transforms import rotate_weighted, rotation_axis_angle
 
 if TYPE_CHECKING:
     from .library import Library
@@ -229,20 +229,20 @@ class Rig:
                 out[s:e] = self.jaw.rotate(out[s:e], jaw)
         yaw, pitch = rot.get("eyes_yaw", 0.0), rot.get("eyes_pitch", 0.0)
         if yaw or pitch:
-            R = axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(yaw)) @ axis_angle_matrix(
-                np.array([1.0, 0, 0]), -np.radians(pitch)
-            )
+            from scipy.spatial.transform import Rotation
+
+            # Yaw about +y, pitch about -x (pitch > 0 looks up): R = Ry(yaw) @ Rx(-pitch).
+            R = Rotation.from_euler("YX", [yaw, -pitch], degrees=True).as_matrix()
             for p in self._parts_by_attach.get("eye", ()):
                 s, e = p.vertices
                 out[s:e] = ((out[s:e] - p.pivot) @ R.T + p.pivot).astype(np.float32)
         hy, hp, hr = rot.get("head_yaw", 0.0), rot.get("head_pitch", 0.0), rot.get("head_roll", 0.0)
         forward = rot.get("head_forward", 0.0)
         if (hy or hp or hr or forward) and self.face.neck is not None:
-            R = (
-                axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(hy))
-                @ axis_angle_matrix(np.array([1.0, 0, 0]), -np.radians(hp))
-                @ axis_angle_matrix(np.array([0, 0, 1.0]), -np.radians(hr))
-            )
+            from scipy.spatial.transform import Rotation
+
+            # Intrinsic yaw (+y), pitch (-x: up), roll (-z: crown to the left): R = Ry @ Rx @ Rz.
+            R = Rotation.from_euler("YXZ", [hy, -hp, -hr], degrees=True).as_matrix()
             axis, angle = rotation_axis_angle(R)
             pivot = np.asarray(self.face.neck.pivot)
             w = self._neck_weights
