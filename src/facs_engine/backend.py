@@ -23,7 +23,8 @@ class Backend:
     """Base class of back ends.
 
     Lifecycle: ``start(info)`` once, ``frame(frame)`` for every frame in order, then ``finish(error)``
-    exactly once, also when a frame failed (``error`` is the exception, else None).
+    exactly once, also when ``start`` or a frame failed (``error`` is the exception, else None); so
+    ``finish`` must cope with a ``start`` that stopped half-way.
     Subclasses set ``name``, ``description`` and ``Options`` (a pydantic model, extra="forbid").
     """
 
@@ -31,7 +32,7 @@ class Backend:
     description: ClassVar[str] = ""
     Options: ClassVar[type[BaseModel]] = NoOptions
 
-    def __init__(self, options: BaseModel, out: Path | None):
+    def __init__(self, options: BaseModel, out: Path):
         self.options = options
         self.out = out
 
@@ -61,10 +62,15 @@ class Backend:
 
 
 def run_backend(backend: Backend, info: SequenceInfo, frames: Iterable[Frame]) -> int:
-    """Drive one back end through its lifecycle; returns the number of frames delivered."""
-    backend.start(info)
+    """Drive one back end through its lifecycle; returns the number of frames delivered.
+
+    ``finish`` is called exactly once: with None after the last frame, or with the exception when
+    ``start``, a frame or the frames' producer failed, so the back end can release what ``start``
+    acquired (a GL context, a thread pool, an encoder); the exception then propagates.
+    """
     count = 0
     try:
+        backend.start(info)
         for frame in frames:
             backend.frame(frame)
             count += 1
