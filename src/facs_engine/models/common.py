@@ -36,6 +36,3 @@ class Block(Strict):
         if self.cols[0] > self.cols[1]:
             raise ValueError(f"cols must be [first, last] with first <= last, got {list(self.cols)}")
         return self
-
-    def contains(self, row: int, col: int) -> bool:
-        return self.rows[0] <= row <= self.rows[1] and self.cols[0] <= col <= self.cols[1]

@@ -9,8 +9,11 @@ from pydantic import Field, StringConstraints, field_validator, model_validator
 
 from .common import SCHEMA_VERSION, Block, Strict, Unit, Vec3
 
-#: Muscle and landmark names: lower_snake_case, no side suffix (.L/.R are added by mirroring).
-MuscleName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
+#: The name of a part of a face (landmark, component, skin material, muscle): lower_snake_case with
+#: no side suffix (mirroring adds .L/.R).
+PartName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
+#: A muscle's name (in a face file, and in the AU files that drive it).
+MuscleName = PartName
 
 
 class Lattice(Strict):
@@ -176,12 +179,12 @@ class FaceRig(Strict):
     description: str = ""
     unit: Unit = "cm"
     lattice: Lattice
-    landmarks: dict[MuscleName, LatticePoint] = Field(default_factory=dict)
-    components: dict[MuscleName, Component] = Field(default_factory=dict)
+    landmarks: dict[PartName, LatticePoint] = Field(default_factory=dict)
+    components: dict[PartName, Component] = Field(default_factory=dict)
     jaw: Jaw | None = None
     neck: Neck | None = None
     muscles: dict[MuscleName, Muscle] = Field(default_factory=dict)
-    skin_materials: dict[MuscleName, list[Block]] = Field(
+    skin_materials: dict[PartName, list[Block]] = Field(
         default_factory=dict,
         description="skin drawn with another material (e.g. lips): lattice blocks of the designed half, mirrored; "
         "a quad takes the material when all four corners are inside a block",
