@@ -9,6 +9,8 @@
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -130,3 +132,29 @@ def test_lower_layers_never_reach_the_api_or_the_cli(start):
 def test_the_graph_sees_a_reach_through_another_module():
     graph = {"a.low": {"a.mid"}, "a.mid": {"a.api"}, "a.api": set()}
     assert chain(reachable(graph, "a.low"), "a.api") == "a.api <- a.mid <- a.low"
+
+
+def test_the_cli_and_package_import_no_heavy_module_until_a_command_needs_it():
+    # What `facs-engine --help` costs in the core itself: the parser with the built-in plugins.
+    code = (
+        "import sys, facs_engine, facs_engine.cli as cli\n"
+        "from facs_engine.plugins import Plugins\n"
+        "cli._parser(Plugins(entry_points=False)).format_help()\n"
+        "heavy = sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'scipy', 'pydantic', 'ruamel'})\n"
+        "print(','.join(heavy))\n"
+        "assert facs_engine.AURef.__name__ == 'AURef' and 'numpy' not in sys.modules\n"
+        "from facs_engine.actuators import ActuatorKind\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == ""
+
+
+def test_lazy_attributes_are_the_modules_own_and_unknown_names_fail():
+    from facs_engine.intensity import AURef
+    from facs_engine.rig import load_rig
+
+    assert facs_engine.AURef is AURef and facs_engine.load_rig is load_rig
+    assert set(facs_engine.__all__) <= set(dir(facs_engine))
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        facs_engine.nope  # noqa: B018

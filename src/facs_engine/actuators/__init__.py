@@ -7,10 +7,8 @@ called, not when the plugin manager starts (``facs-engine --help`` needs none of
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
-
 from ..hookspecs import hookimpl
+from ..lazy import lazy_attributes
 
 #: Public names of this package -> the module that defines them (imported on first access).
 _EXPORTS = {
@@ -27,12 +25,7 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
-    globals()[name] = value  # later look-ups skip this function
-    return value
+__getattr__ = lazy_attributes(__name__, _EXPORTS, globals())
 
 
 @hookimpl
