@@ -179,7 +179,8 @@ def _list(args, plugins) -> int:
         for n, au in lib.action_units().items():
             muscles = ", ".join(f"{m} {w:+g}" for m, w in au.muscles.items())
             rots = ", ".join(f"{k} {v:g} deg" for k, v in au.rotations.model_dump().items() if v)
-            rows.append((f"AU{n}", au.name, "; ".join(x for x in (muscles, rots) if x)))
+            moves = ", ".join(f"{k} {v:+g} cm" for k, v in au.translations.model_dump().items() if v)
+            rows.append((f"AU{n}", au.name, "; ".join(x for x in (muscles, rots, moves) if x)))
     elif args.what == "muscles":
         for name, mu in resolve_face(args.face, lib).muscles.items():
             sides = "midline .L .R" if mu.side == "midline" else ".L .R"

@@ -14,7 +14,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -186,6 +185,8 @@ def write_face_yaml(face: FaceRig, path: str | Path, header: list[str] | tuple[s
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise FacsError(f"{path}: cannot create folder {folder}: {exc.strerror}") from None
+    import tempfile  # here, not at the top: the CLI imports this module to build its parser
+
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
