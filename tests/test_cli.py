@@ -161,3 +161,23 @@ def test_list_aus_reads_no_face_file(tiny_library_dir, capsys):
     assert "Jaw Drop" in capsys.readouterr().out
     assert main(["list", "faces", "--library", str(tiny_library_dir)]) != 0
     assert "broken.yaml" in capsys.readouterr().err
+
+
+def test_a_face_file_works_for_render_list_and_subdivide(tiny_library_dir, tmp_path, capsys):
+    from ruamel.yaml import YAML
+
+    from conftest import tiny_face_dict
+
+    d = tiny_face_dict()
+    d["face"] = "mine"
+    face = tmp_path / "mine.yaml"
+    with open(face, "w") as fh:
+        YAML().dump(d, fh)
+    lib = ["--library", str(tiny_library_dir)]
+    assert main(["render", "grin", "--face", str(face), "--out", str(tmp_path / "o"), "--quiet", *lib]) == 0
+    assert json.loads((tmp_path / "o" / "manifest.json").read_text())["face"] == "mine"
+    assert main(["list", "muscles", "--face", str(face)]) == 0
+    assert "cheek_puller" in capsys.readouterr().out
+    assert main(["subdivide", str(face), "--rows", "1:3", "-o", str(tmp_path / "fine.yaml")]) == 0
+    assert main(["render", "--face", str(tmp_path / "gone.yaml"), "--out", str(tmp_path / "x")]) != 0
+    assert "gone.yaml: no such file" in capsys.readouterr().err and not (tmp_path / "x").exists()
