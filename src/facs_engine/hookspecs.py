@@ -20,4 +20,8 @@ def register_actuators(register):
 
 @hookspec
 def register_commands(subparsers):
-    """Add CLI subcommands: ``p = subparsers.add_parser(...)``; ``p.set_defaults(run=fn)`` with ``fn(args) -> int``."""
+    """Add CLI subcommands: ``p = subparsers.add_parser(...)``; ``p.set_defaults(run=fn)`` with ``fn(args) -> int``.
+
+    Called for every command line, ``--help`` included: import what ``fn`` needs inside ``fn``
+    (``facs_engine.subdivision_cli`` registers ``subdivide`` this way).
+    """

@@ -31,15 +31,19 @@ DATA_FILE_SUFFIXES = (".yaml", ".yml")
 
 @dataclass(frozen=True)
 class Target:
-    """What to render: a name, the AU intensities of every frame, and the fps."""
+    """What to render.
+
+    name : names the output (``out/<name>``); states : one {AURef: intensity 0..1} per frame;
+    fps : frames per second; kind : "timeline", "expression" or "aus" (a file reader may add its own).
+    """
 
     name: str
     states: list[State]
     fps: float
-    kind: str  # "timeline", "expression" or "aus"
+    kind: str
 
 
-#: suffix -> reader(path, library, fps) of a target file. A reader may assume the file exists.
+#: reader(path, library, fps) -> Target of one kind of target file; the path exists when it is called.
 TargetFileReader = Callable[[Path, "Library", "float | None"], Target]
 
 
@@ -126,6 +130,7 @@ def _data_file_target(path: Path, library: Library, fps: float | None) -> Target
     raise FacsError(f"{path}: not an expression or timeline file")
 
 
+#: Target files by suffix (lower case, with the dot); another format adds its reader here.
 TARGET_FILE_READERS: dict[str, TargetFileReader] = {suffix: _data_file_target for suffix in DATA_FILE_SUFFIXES}
 
 
