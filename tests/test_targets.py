@@ -10,6 +10,7 @@ from ruamel.yaml import YAML
 from conftest import tiny_face_dict
 from facs_engine.errors import FacsError
 from facs_engine.intensity import AURef
+from facs_engine.plan import Plan
 from facs_engine.plugins import Plugins
 from facs_engine.rig import load_rig
 from facs_engine.targets import TARGET_FILE_READERS, Target, data_files, names_file, resolve_face, resolve_target
@@ -19,13 +20,14 @@ BUILTIN = Plugins(entry_points=False)
 
 def test_names_timelines_expressions_and_inline_aus(tiny_library):
     wave = resolve_target("wave", tiny_library)
-    assert (wave.kind, wave.name, wave.fps, len(wave.states)) == ("timeline", "wave", 24, 24)
+    assert (wave.kind, wave.name, wave.fps, len(wave.plan)) == ("timeline", "wave", 24, 1 + 24)  # frame 0 at t = 0
     assert resolve_target("wave", tiny_library, fps=12).fps == 12
     grin = resolve_target("grin_open", tiny_library)
-    assert grin.kind == "expression" and grin.states == [{AURef(1): 0.6, AURef(4): 0.2, AURef(26): 1.0}]
+    assert grin.kind == "expression" and list(grin.plan) == [{AURef(1): 0.6, AURef(4): 0.2, AURef(26): 1.0}]
     aus = resolve_target("L1C+AU26", tiny_library)
-    assert aus.kind == "aus" and aus.states == [{AURef(1, "L"): 0.6, AURef(26): 1.0}]
-    assert resolve_target(None, tiny_library) == Target("neutral", [{}], 24.0, "expression")
+    assert aus.kind == "aus" and list(aus.plan) == [{AURef(1, "L"): 0.6, AURef(26): 1.0}]
+    neutral = resolve_target(None, tiny_library)
+    assert (neutral.name, list(neutral.plan), neutral.fps, neutral.kind) == ("neutral", [{}], 24.0, "expression")
 
 
 def test_unknown_names_suggest_the_closest(tiny_library):
@@ -37,16 +39,16 @@ def test_a_timeline_file_outside_the_library_uses_the_librarys_expressions(tiny_
     tl = tmp_path / "quick.yaml"
     tl.write_text("schema_version: 1\ntimeline: quick\nsegments:\n  - {to: grin, over: 0.25}\n")
     t = resolve_target(str(tl), tiny_library)
-    assert (t.kind, t.name, len(t.states)) == ("timeline", "quick", 6)
+    assert (t.kind, t.name, len(t.plan)) == ("timeline", "quick", 1 + 6)
     assert "quick" not in tiny_library.timelines  # the caller's library is not changed
-    assert resolve_target(tl, tiny_library).states == t.states  # a Path works as well as its text
+    assert list(resolve_target(tl, tiny_library).plan) == list(t.plan)  # a Path works as well as its text
 
 
 def test_an_expression_file_shadowing_a_timeline_name_is_the_expression(tiny_library, tmp_path):
     ex = tmp_path / "wave.yaml"
     ex.write_text("schema_version: 1\nexpression: wave\naus: {AU4: 0.5}\n")
     t = resolve_target(str(ex), tiny_library)
-    assert t.kind == "expression" and t.states == [{AURef(4): 0.5}]
+    assert t.kind == "expression" and list(t.plan) == [{AURef(4): 0.5}]
 
 
 def test_file_errors_are_one_line(tiny_library, tmp_path):
@@ -70,13 +72,14 @@ def test_target_files_dispatch_on_their_suffix(tiny_library, tmp_path, monkeypat
 
     def read_table(path, library, fps):
         seen.append(path)
-        return Target(path.stem, [{AURef(1): 0.5}], fps or 30.0, "capture")
+        return Target(path.stem, Plan.still({AURef(1): 0.5}), fps or 30.0, "capture")
 
     monkeypatch.setitem(TARGET_FILE_READERS, ".csv", read_table)
     table = tmp_path / "take1.csv"
     table.write_text("frame,AU01_r\n0,2.5\n")
     assert names_file("take1.csv") and data_files(str(table)) == []  # not a library data file
-    assert resolve_target(str(table), tiny_library) == Target("take1", [{AURef(1): 0.5}], 30.0, "capture")
+    t = resolve_target(str(table), tiny_library)
+    assert (t.name, list(t.plan), t.fps, t.kind) == ("take1", [{AURef(1): 0.5}], 30.0, "capture")
     assert seen == [table]
 
 

@@ -16,7 +16,7 @@ from .library import Library, load_library
 from .plugins import Plugins, default_plugins
 from .progress import Progress
 from .rig import load_rig
-from .scheduler import Scheduler
+from .posing import FramePoser
 from .suggest import did_you_mean
 from .targets import Target, data_files, resolve_face, resolve_target
 
@@ -27,10 +27,11 @@ __all__ = [
 
 @dataclass
 class RenderResult:
-    """frames : how many the back end received; out : the folder it was given; warnings : clamp reports."""
+    """frames : frames delivered; out : the output folder, None for a back end that writes no files;
+    warnings : clamp reports."""
 
     frames: int
-    out: Path
+    out: Path | None
     target: Target
     warnings: list[str] = field(default_factory=list)
 
@@ -70,14 +71,14 @@ def render(
     resolved = resolve_target(target, library, fps)
     rig = load_rig(resolve_face(face, library), library, plugins=plugins)
     # Every AU the frames use must be posable before the back end writes anything.
-    rig.check_aus({ref for state in resolved.states for ref, v in state.items() if v})
+    rig.check_aus({ref for state in resolved.plan.key_states() for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
-    scheduler = Scheduler(rig, library)
-    info = scheduler.info(resolved.name, resolved.fps, len(resolved.states))
-    bar = Progress(len(resolved.states), f"{backend} {resolved.name}") if progress else None
+    poser = FramePoser(rig, library)
+    info = poser.info(resolved.name, resolved.fps, len(resolved.plan))
+    bar = Progress(len(resolved.plan), f"{backend} {resolved.name}") if progress else None
 
     def frames():
-        for k, frame in enumerate(scheduler.frames(resolved.states, resolved.fps)):
+        for k, frame in enumerate(poser.frames(resolved.plan, resolved.fps)):
             yield frame
             if bar:
                 bar.update(k + 1)
@@ -88,4 +89,6 @@ def render(
     finally:
         if bar:
             bar.close()
-    return RenderResult(count, out_path, resolved, scheduler.clamps.lines(rig, count))
+    # A back end that writes no files (the viewer, a printer) has no output folder to report.
+    written = out_path if cls.writes_files else None
+    return RenderResult(count, written, resolved, poser.clamps.lines(rig, count))

@@ -20,10 +20,12 @@ from .errors import FacsError
 from .intensity import looks_like_au_list, parse_au_list
 from .suggest import did_you_mean
 
+from .timebase import DEFAULT_FPS
+
 if TYPE_CHECKING:
     from .library import Library
     from .models.face import FaceRig
-    from .scheduler import State
+    from .plan import Plan
 
 #: Suffixes of the library's data files (faces, AUs, expressions, timelines).
 DATA_FILE_SUFFIXES = (".yaml", ".yml")
@@ -33,14 +35,20 @@ DATA_FILE_SUFFIXES = (".yaml", ".yml")
 class Target:
     """What to render.
 
-    name : names the output (``out/<name>``); states : one {AURef: intensity 0..1} per frame;
-    fps : frames per second; kind : "timeline", "expression" or "aus" (a file reader may add its own).
+    name : names the output (``out/<name>``); plan : its frames (key states, frame 0 at t = 0; a
+    sequence of each frame's {AURef: intensity 0..1}); fps : frames per second;
+    kind : "timeline", "expression" or "aus" (a file reader may add its own).
     """
 
     name: str
-    states: list[State]
+    plan: Plan
     fps: float
     kind: str
+
+    @property
+    def states(self) -> Plan:
+        """The old name of :attr:`plan` (a sequence of each frame's AU intensities)."""
+        return self.plan
 
 
 #: reader(path, library, fps) -> Target of one kind of target file; the path exists when it is called.
@@ -88,7 +96,9 @@ def resolve_target(target: str | Path | None, library: Library, fps: float | Non
     A timeline wins over an expression of the same name; ``fps`` overrides a timeline's own.
     """
     if target is None:
-        return Target("neutral", [{}], fps or 24.0, "expression")
+        from .plan import Plan
+
+        return Target("neutral", Plan.still({}), fps or DEFAULT_FPS, "expression")
     if names_file(target):
         path = _existing(target)
         reader = TARGET_FILE_READERS.get(path.suffix.lower())
@@ -102,8 +112,10 @@ def resolve_target(target: str | Path | None, library: Library, fps: float | Non
     if target in library.expressions:
         return _expression(target, library, fps)
     if looks_like_au_list(target):
+        from .plan import Plan
+
         aus = parse_au_list(target)
-        return Target("_".join(str(k) for k in aus), [aus], fps or 24.0, "aus")
+        return Target("_".join(str(k) for k in aus), Plan.still(aus), fps or DEFAULT_FPS, "aus")
     names = list(library.timelines) + list(library.expressions)
     raise FacsError(
         f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names)
@@ -136,15 +148,17 @@ TARGET_FILE_READERS: dict[str, TargetFileReader] = {suffix: _data_file_target fo
 
 # -- helpers -----------------------------------------------------------------------------------------
 def _timeline(name: str, library: Library, fps: float | None) -> Target:
-    from .scheduler import plan
+    from .plan import plan_timeline
 
     timeline = library.timelines[name].model
     rate = fps or timeline.fps
-    return Target(name, plan(timeline, library, rate), rate, "timeline")
+    return Target(name, plan_timeline(timeline, library, rate), rate, "timeline")
 
 
 def _expression(name: str, library: Library, fps: float | None) -> Target:
-    return Target(name, [library.expression_aus(name)], fps or 24.0, "expression")
+    from .plan import Plan
+
+    return Target(name, Plan.still(library.expression_aus(name)), fps or DEFAULT_FPS, "expression")
 
 
 def _existing(spec: str | Path) -> Path:
