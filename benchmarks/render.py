@@ -27,10 +27,10 @@ import platform
 import time
 
 
-from facs_engine.api import default_plugins, load_library, resolve_target
-from facs_engine.rig import Rig
-from facs_engine_plugins.gl.scene import SceneRenderer
+from facs_engine.api import load_library, resolve_target
 from facs_engine.formats.png import encode_png
+from facs_engine.rig import Rig, load_rig
+from facs_engine_plugins.gl.scene import SceneRenderer
 
 
 def refined_rig(lib, levels: int) -> Rig:
@@ -40,7 +40,7 @@ def refined_rig(lib, levels: int) -> Rig:
     n, m = face.lattice.shape
     step = {"rows": [0, n - 1], "cols": [0, m - 1], "levels": levels}
     big = refine_face(face, [step], validate=False)
-    return Rig(big, lib.action_units(), default_plugins().actuator_kinds())
+    return load_rig(big, lib)
 
 
 def bench(label: str, rig: Rig, states: list, size: tuple[int, int], args) -> dict:
@@ -110,8 +110,7 @@ def main() -> None:
     ap.add_argument("--skip-big", action="store_true")
     args = ap.parse_args()
     lib = load_library()
-    kinds = default_plugins().actuator_kinds()
-    rig = Rig(lib.face(None), lib.action_units(), kinds)
+    rig = load_rig(None, lib)
     target = resolve_target("smile" if "smile" in lib.timelines else None, lib)
     smile = list(target.plan)  # each frame's AU intensities
     states = (smile * (args.frames // max(len(smile), 1) + 1))[: args.frames]

@@ -10,9 +10,9 @@ from facs_engine.models.expression import Timeline
 from facs_engine.plan import plan_timeline
 from facs_engine.plugins import Plugins
 from facs_engine.posing import FramePoser, canonical
-from facs_engine.rig import Rig
+from facs_engine.rig import load_rig
 
-KINDS = Plugins(entry_points=False).actuator_kinds()
+BUILTIN = Plugins(entry_points=False)
 
 
 def timeline(**kw) -> Timeline:
@@ -27,7 +27,7 @@ def shipped():
 
 @pytest.fixture
 def tiny_rig(tiny_library):
-    return Rig(tiny_library.face("tiny"), tiny_library.action_units(), KINDS)
+    return load_rig("tiny", tiny_library, plugins=BUILTIN)
 
 
 def pose_timeline(rig, lib, **kw):
@@ -119,7 +119,7 @@ def test_a_list_of_states_poses_each_state_by_itself(tiny_library, tiny_rig):
 def test_deterministic_bytes(tiny_library):
     runs = []
     for _ in range(2):
-        rig = Rig(tiny_library.face("tiny"), tiny_library.action_units(), KINDS)
+        rig = load_rig("tiny", tiny_library, plugins=BUILTIN)
         plan = plan_timeline(tiny_library.timelines["wave"].model, tiny_library)
         runs.append(b"".join(f.vertices.tobytes() for f in FramePoser(rig, tiny_library).frames(plan, 24)))
     assert runs[0] == runs[1]

@@ -1,4 +1,8 @@
-"""The Python API, mirroring the CLI: load a library and a face, pose AUs, render a target to a back end."""
+"""The Python API, mirroring the CLI: load a library and a face, pose AUs, render a target to a back end.
+
+The loaders and resolvers live with what they load (:mod:`.library`, :mod:`.rig`, :mod:`.targets`,
+:mod:`.plugins`); this module re-exports them beside :func:`render`, which ties them together.
+"""
 
 from __future__ import annotations
 
@@ -8,80 +12,24 @@ from typing import Any, Iterable
 
 from .backend import run_backend
 from .errors import FacsError
-from .intensity import AURef, looks_like_au_list, parse_au_list
-from .library import Library
-from .plugins import Plugins
+from .library import Library, load_library
+from .plugins import Plugins, default_plugins
 from .progress import Progress
-from .rig import Rig
-from .plan import Plan, plan_timeline
+from .rig import load_rig
 from .posing import FramePoser
 from .suggest import did_you_mean
-from .timebase import DEFAULT_FPS
+from .targets import Target, data_files, resolve_face, resolve_target
 
-_PLUGINS: Plugins | None = None
-
-
-def default_plugins() -> Plugins:
-    """The process-wide plugin manager (entry points loaded once)."""
-    global _PLUGINS
-    if _PLUGINS is None:
-        _PLUGINS = Plugins()
-    return _PLUGINS
-
-
-def load_library(paths: Iterable[str | Path] = (), shipped: bool = True, plugins: Plugins | None = None) -> Library:
-    """The shipped FACS library plus ``paths`` (files or folders), validated and cross-checked."""
-    plugins = plugins or default_plugins()
-    return Library.load(paths, shipped=shipped, actuator_kinds=plugins.actuator_kinds())
-
-
-def load_rig(face: str | None = None, library: Library | None = None, plugins: Plugins | None = None) -> Rig:
-    """Compile ``face`` (a face name, or None for the default face) against the library's AUs."""
-    plugins = plugins or default_plugins()
-    library = library or load_library(plugins=plugins)
-    return Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
-
-
-@dataclass(frozen=True)
-class Target:
-    """What to render: a name, its frames (a plan of key states; frame 0 at t = 0), and the fps."""
-
-    name: str
-    plan: Plan
-    fps: float
-    kind: str  # "timeline", "expression", "aus" or "table"
-    warnings: tuple[str, ...] = ()  # what reading a table gated, dropped or ignored
-
-    @property
-    def states(self) -> Plan:
-        """The old name of :attr:`plan` (a sequence of each frame's AU intensities)."""
-        return self.plan
-
-
-def resolve_target(target: str | None, library: Library, fps: float | None = None) -> Target:
-    """A timeline name, an expression name, inline AUs ("AU6+AU12C"), or None (the neutral face).
-
-    A timeline wins over an expression of the same name. (Files are added to the library by the caller.)
-    """
-    if target is None:
-        return Target("neutral", Plan.still({}), fps or DEFAULT_FPS, "expression")
-    if target in library.timelines:
-        tl = library.timelines[target].model
-        f = fps or tl.fps
-        return Target(target, plan_timeline(tl, library, f), f, "timeline")
-    if target in library.expressions:
-        return Target(target, Plan.still(library.expression_aus(target)), fps or DEFAULT_FPS, "expression")
-    if looks_like_au_list(target):
-        aus: dict[AURef, float] = parse_au_list(target)
-        name = "_".join(str(k) for k in aus)
-        return Target(name, Plan.still(aus), fps or DEFAULT_FPS, "aus")
-    names = list(library.timelines) + list(library.expressions)
-    raise FacsError(f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names))
+__all__ = [
+    "RenderResult", "Target", "default_plugins", "load_library", "load_rig", "read_table", "render", "resolve_face",
+    "resolve_target",
+]  # fmt: skip
 
 
 @dataclass
 class RenderResult:
-    """frames : frames delivered; out : the output folder, None for a back end that writes no files."""
+    """frames : frames delivered; out : the output folder, None for a back end that writes no files;
+    warnings : clamp reports."""
 
     frames: int
     out: Path | None
@@ -90,11 +38,11 @@ class RenderResult:
 
 
 def render(
-    target: str | None = None,
+    target: str | Path | None = None,
     backend: str = "obj",
     out: str | Path | None = None,
     *,
-    face: str | None = None,
+    face: str | Path | None = None,
     fps: float | None = None,
     options: dict[str, Any] | None = None,
     library: Library | None = None,
@@ -103,25 +51,18 @@ def render(
     progress: bool = True,
     capture: dict[str, Any] | None = None,
 ) -> RenderResult:
-    """Render ``target`` (see :func:`resolve_target`; also a path to an expression or timeline file).
+    """Render ``target`` (see :func:`~facs_engine.targets.resolve_target`) on ``face`` (a name, a face
+    file or None, see :func:`~facs_engine.targets.resolve_face`) to ``out`` (default ``out/<name>``).
 
-    A ``.csv``/``.jsonl``/``.json`` target is a capture table (OpenFace, Py-Feat, ARKit or generic; see
-    :mod:`facs_engine.capture`), read with the ``capture`` options. Everything is resolved and validated
-    before the back end starts, so a user error writes nothing.
+    Everything is resolved and validated before the back end starts, so a user error writes nothing.
     """
     plugins = plugins or default_plugins()
-    paths = list(extra_paths)
-    if target is not None and target.endswith((".yaml", ".yml")):
-        p = Path(target)
-        if not p.is_file():
-            raise FacsError(f"{target}: no such file")
-        paths.append(p)
+    # Data files named as target or face join the library, so its cross-checks see them.
+    paths = [*extra_paths, *data_files(target, face)]
     if library is None:
-        library = Library.load(paths, actuator_kinds=plugins.actuator_kinds())
+        library = load_library(paths, plugins=plugins)
     elif paths:
         library = library.with_paths(paths, actuator_kinds=plugins.actuator_kinds())
-    if target is not None and target.endswith((".yaml", ".yml")):
-        target = _name_in_file(library, Path(target))
     backends = plugins.backends()
     if backend not in backends and backend in plugins.broken:
         raise FacsError(f"backend {backend!r} failed to load: {plugins.broken[backend]}")
@@ -129,11 +70,11 @@ def render(
         raise FacsError(f"unknown backend {backend!r}" + did_you_mean(backend, backends))
     cls = backends[backend].cls
     opts = cls.parse_options(options or {})
-    rig = Rig(library.face(face), library.action_units(), plugins.actuator_kinds())
+    rig = load_rig(resolve_face(face, library), library, plugins=plugins)
     if _is_live(target):  # udp:// tcp:// zmq://: frames as messages arrive (the receiver drops unknown AUs)
-        resolved = _live_target(target, rig, fps, capture)
+        resolved = _live_target(str(target), rig, fps, capture)
     else:
-        resolved = _table_target(target, library, fps, capture) if _is_table(target) else resolve_target(target, library, fps)
+        resolved = resolve_target(target, library, fps, capture)
         # Every AU the frames use must be posable before the back end writes anything.
         rig.check_aus({ref for state in resolved.plan.key_states() for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
@@ -158,17 +99,11 @@ def render(
     return RenderResult(count, written, resolved, [*resolved.warnings, *poser.clamps.lines(rig, count)])
 
 
-def _is_table(target: str | None) -> bool:
-    from .capture import TABLE_SUFFIXES
-
-    return target is not None and target.lower().endswith(TABLE_SUFFIXES)
+def _is_live(target: str | Path | None) -> bool:
+    return isinstance(target, str) and target.startswith(("udp://", "tcp://", "zmq://"))
 
 
-def _is_live(target: str | None) -> bool:
-    return target is not None and target.startswith(("udp://", "tcp://", "zmq://"))
-
-
-def _live_target(url: str, rig: Rig, fps: float | None, capture: dict[str, Any] | None) -> Target:
+def _live_target(url: str, rig, fps: float | None, capture: dict[str, Any] | None) -> Target:
     from .capture.live import LiveInput, LiveStream, live_options, posable_aus
 
     o = live_options(capture)
@@ -177,26 +112,9 @@ def _live_target(url: str, rig: Rig, fps: float | None, capture: dict[str, Any] 
     return Target("live", stream, stream.fps, "live")  # type: ignore[arg-type]  # a sized iterable of states
 
 
-def _table_target(path: str, library: Library, fps: float | None, capture: dict[str, Any] | None) -> Target:
-    """A capture table as per-frame AU states at ``fps`` (default: the recording's own rate)."""
-    from .capture import read_table, table_frames
-
-    frames = table_frames(read_table(path, capture, library), fps, capture, library)
-    return Target(Path(path).stem, Plan.of_states(frames.states), frames.fps, "table", tuple(frames.warnings))
-
-
 def read_table(path: str | Path, options: dict[str, Any] | None = None, library: Library | None = None):
     """A capture table (OpenFace, Py-Feat, ARKit, generic) as a :class:`facs_engine.capture.CaptureTable`;
     ``facs_engine.capture.table_frames`` turns it into per-frame AU states."""
     from .capture import read_table as read
 
     return read(path, options, library)
-
-
-def _name_in_file(library: Library, path: Path) -> str:
-    resolved = path.resolve()
-    for table in (library.timelines, library.expressions):
-        for name, entry in table.items():
-            if entry.doc.path.resolve() == resolved:
-                return name
-    raise FacsError(f"{path}: not an expression or timeline file")

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, ClassVar, Iterable
+from typing import TYPE_CHECKING, Any, ClassVar, Iterable
 
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .errors import FacsError
-from .frame import Frame, SequenceInfo
+
+if TYPE_CHECKING:
+    from .frame import Frame, SequenceInfo
 
 
 class NoOptions(BaseModel):
@@ -21,7 +23,8 @@ class Backend:
     """Base class of back ends.
 
     Lifecycle: ``start(info)`` once, ``frame(frame)`` for every frame in order, then ``finish(error)``
-    exactly once, also when a frame failed (``error`` is the exception, else None).
+    exactly once, also when ``start`` or a frame failed (``error`` is the exception, else None); so
+    ``finish`` must cope with a ``start`` that stopped half-way.
     Subclasses set ``name``, ``description`` and ``Options`` (a pydantic model, extra="forbid"), and
     ``writes_files = False`` if they write nothing under ``out`` (then no output folder is reported).
     """
@@ -31,7 +34,7 @@ class Backend:
     Options: ClassVar[type[BaseModel]] = NoOptions
     writes_files: ClassVar[bool] = True
 
-    def __init__(self, options: BaseModel, out: Path | None):
+    def __init__(self, options: BaseModel, out: Path):
         self.options = options
         self.out = out
 
@@ -61,10 +64,15 @@ class Backend:
 
 
 def run_backend(backend: Backend, info: SequenceInfo, frames: Iterable[Frame]) -> int:
-    """Drive one back end through its lifecycle; returns the number of frames delivered."""
-    backend.start(info)
+    """Drive one back end through its lifecycle; returns the number of frames delivered.
+
+    ``finish`` is called exactly once: with None after the last frame, or with the exception when
+    ``start``, a frame or the frames' producer failed, so the back end can release what ``start``
+    acquired (a GL context, a thread pool, an encoder); the exception then propagates.
+    """
     count = 0
     try:
+        backend.start(info)
         for frame in frames:
             backend.frame(frame)
             count += 1

@@ -7,6 +7,8 @@ so it is compiled once into a sparse operator; a frame costs one sparse product 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 import scipy.sparse as sp
@@ -21,7 +23,11 @@ from .operator import DisplacementOperator
 from .models.action_unit import CHANNELS, ROTATION_CHANNELS, ActionUnit
 from .models.face import FaceRig
 from .suggest import did_you_mean
-from .transforms import axis_angle_matrix, rotate_weighted, rotation_axis_angle
+from .transforms import rotate_weighted, rotation_axis_angle
+
+if TYPE_CHECKING:
+    from .library import Library
+    from .plugins import Plugins
 
 _MIRROR = np.array([-1.0, 1.0, 1.0])
 
@@ -56,7 +62,7 @@ class Rig:
 
     def __init__(self, face: FaceRig, aus: dict[int, ActionUnit], actuator_kinds: dict | None = None):
         if actuator_kinds is None:
-            from .api import default_plugins  # the process's plugin manager: entry points load once
+            from .plugins import default_plugins  # the process's plugin manager: entry points load once
 
             actuator_kinds = default_plugins().actuator_kinds()
         if face.subdivision:
@@ -223,20 +229,20 @@ class Rig:
                 out[s:e] = self.jaw.rotate(out[s:e], jaw)
         yaw, pitch = rot.get("eyes_yaw", 0.0), rot.get("eyes_pitch", 0.0)
         if yaw or pitch:
-            R = axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(yaw)) @ axis_angle_matrix(
-                np.array([1.0, 0, 0]), -np.radians(pitch)
-            )
+            from scipy.spatial.transform import Rotation
+
+            # Yaw about +y, pitch about -x (pitch > 0 looks up): R = Ry(yaw) @ Rx(-pitch).
+            R = Rotation.from_euler("YX", [yaw, -pitch], degrees=True).as_matrix()
             for p in self._parts_by_attach.get("eye", ()):
                 s, e = p.vertices
                 out[s:e] = ((out[s:e] - p.pivot) @ R.T + p.pivot).astype(np.float32)
         hy, hp, hr = rot.get("head_yaw", 0.0), rot.get("head_pitch", 0.0), rot.get("head_roll", 0.0)
         forward = rot.get("head_forward", 0.0)
         if (hy or hp or hr or forward) and self.face.neck is not None:
-            R = (
-                axis_angle_matrix(np.array([0, 1.0, 0]), np.radians(hy))
-                @ axis_angle_matrix(np.array([1.0, 0, 0]), -np.radians(hp))
-                @ axis_angle_matrix(np.array([0, 0, 1.0]), -np.radians(hr))
-            )
+            from scipy.spatial.transform import Rotation
+
+            # Intrinsic yaw (+y), pitch (-x: up), roll (-z: crown to the left): R = Ry @ Rx @ Rz.
+            R = Rotation.from_euler("YXZ", [hy, -hp, -hr], degrees=True).as_matrix()
             axis, angle = rotation_axis_angle(R)
             pivot = np.asarray(self.face.neck.pivot)
             w = self._neck_weights
@@ -281,6 +287,38 @@ class Rig:
             raise FacsError(f"unknown landmark {name!r}" + did_you_mean(base, self.face.landmarks))
         lm = self.face.landmarks[base]
         return vertices[self.mesh.skin.index(lm.row, lm.col, side or LEFT)]
+
+
+def load_rig(
+    face: str | Path | FaceRig | None = None,
+    library: Library | None = None,
+    *,
+    aus: Mapping[int, ActionUnit] | None = None,
+    plugins: Plugins | None = None,
+) -> Rig:
+    """Compile a face against AUs; the one way code builds a rig.
+
+    Parameters
+    ----------
+    face : a face name or face .yaml file (see :func:`facs_engine.targets.resolve_face`), a
+        validated FaceRig, or None (the library's default face).
+    library : where a face name is looked up and the AUs come from; default: the shipped library,
+        loaded only when ``face`` or ``aus`` needs it.
+    aus : AU number -> ActionUnit, instead of the library's AUs.
+    plugins : the plugin manager whose actuator kinds compile the muscles (default: the process's).
+    """
+    from .plugins import default_plugins
+
+    plugins = plugins or default_plugins()
+    if library is None and not (isinstance(face, FaceRig) and aus is not None):
+        from .library import load_library
+
+        library = load_library(plugins=plugins)
+    if not isinstance(face, FaceRig):
+        from .targets import resolve_face
+
+        face = resolve_face(face, library)
+    return Rig(face, dict(library.action_units() if aus is None else aus), plugins.actuator_kinds())
 
 
 def neck_weights(mesh: FaceMesh, face: FaceRig) -> np.ndarray:
