@@ -50,7 +50,14 @@ class Backend:
     # -- helpers -----------------------------------------------------------------------------------
     @classmethod
     def parse_options(cls, settings: dict[str, Any]) -> BaseModel:
-        """Validate ``--set KEY=VALUE`` settings against ``Options``; a FacsError names each bad key."""
+        """Validate ``--set KEY=VALUE`` settings against ``Options``; a FacsError names each bad key.
+
+        A boolean is never taken for a number (pydantic would read ``precision=true`` as 1)."""
+        from .yamlio import booleans_for_numbers
+
+        bad = [".".join(map(str, loc)) for loc, _ in booleans_for_numbers(cls.Options, settings, ())]
+        if bad:
+            raise FacsError("\n".join(f"backend {cls.name}: --set {key}: a number is expected, not a boolean" for key in bad))
         try:
             return cls.Options.model_validate(settings)
         except ValidationError as exc:

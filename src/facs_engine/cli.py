@@ -14,24 +14,8 @@ from typing import Sequence
 
 from . import __version__  # noqa: F401
 from .errors import DataError, FacsError
+from .keyvalue import parse_settings
 from .timebase import DEFAULT_FPS
-
-
-def _settings(pairs: Sequence[str]) -> dict[str, object]:
-    """``--set KEY=VALUE`` pairs as a dict; values are YAML scalars (numbers, booleans, strings)."""
-    from ruamel.yaml import YAML
-
-    yaml = YAML(typ="safe")
-    out: dict[str, object] = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key:
-            raise FacsError(f"--set {pair!r}: write KEY=VALUE")
-        try:
-            out[key.strip()] = yaml.load(value) if value.strip() else ""
-        except Exception:
-            out[key.strip()] = value
-    return out
 
 
 def _positive(text: str) -> float:
@@ -132,11 +116,11 @@ def _run(args, plugins) -> int:
             out=args.out,
             face=args.face,
             fps=args.fps,
-            options=_settings(args.set),
+            options=parse_settings(args.set),
             plugins=plugins,
             extra_paths=args.library,
             progress=not args.quiet,
-            capture={**_settings(args.capture), **({"format": args.table_format} if args.table_format else {})},
+            capture={**parse_settings(args.capture, "--capture"), **({"format": args.table_format} if args.table_format else {})},
         )
         for w in result.warnings:
             print(f"facs-engine: warning: {w}", file=sys.stderr)

@@ -8,13 +8,13 @@ from ..hookspecs import hookimpl
 
 
 def _send(args) -> int:
-    from ..api import load_library
-    from ..cli import _settings
+    from ..keyvalue import parse_settings
+    from ..library import load_library
     from . import read_table, table_frames
     from .send import messages, send
 
     library = load_library()
-    capture = {**_settings(args.capture), **({"format": args.table_format} if args.table_format else {})}
+    capture = {**parse_settings(args.capture), **({"format": args.table_format} if args.table_format else {})}
     frames = table_frames(read_table(args.table, capture, library), args.fps, capture, library)
     for w in frames.warnings:
         print(f"facs-engine: warning: {w}", file=sys.stderr)
