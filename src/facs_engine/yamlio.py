@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import functools
+import os
+import re
+import stat
+import types
+import typing
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Annotated, Any, Iterable
 
 from pydantic import BaseModel, ValidationError
 from ruamel.yaml import YAML
@@ -13,6 +18,7 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
 from .errors import DataError, Problem
+from .limits import how_to_raise, limits
 
 # Tags that pydantic puts into error locations for discriminated unions; they are not keys of the data.
 _UNION_TAGS = {"goto", "hold", "apex", "name", "aus", "eye", "teeth", "function-after", "tagged-union"}
@@ -30,8 +36,13 @@ class Document:
 
     @property
     def tree(self) -> Any:
+        """The round-trip tree, or an empty map where the round-trip parser fails on text the fast one
+        took (the two disagree on a few corner cases, e.g. tabs inside keys): positions are then 1:1."""
         if self._tree is None:
-            self._tree = YAML(typ="rt").load(self.text)
+            try:
+                self._tree = YAML(typ="rt").load(self.text)
+            except (YAMLError, RecursionError, ValueError, TypeError):
+                self._tree = CommentedMap()
         return self._tree
 
     def locate(self, loc: Iterable[Any], at_key: bool = False) -> tuple[int, int, str]:
@@ -81,25 +92,70 @@ def _has_value_pos(node: CommentedMap, key: Any) -> bool:
 
 
 def read_document(path: str | Path) -> Document:
-    """Parse one YAML file. Raises DataError (located) for unreadable or malformed files."""
+    """Parse one YAML file. Raises DataError (located) for unreadable, oversized or malformed files.
+
+    Only regular files are read (a FIFO or a device named ``*.yaml`` would hang or never end), and no
+    more than the ``file_mb`` limit: the size is checked on the open file before anything is read.
+    """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        # O_NONBLOCK: opening a FIFO must not wait for a writer; a regular file ignores the flag.
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
         raise DataError.single(path, "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DataError.single(path, f"cannot read: {exc}") from None
+    except OSError as exc:
+        raise DataError.single(path, f"cannot read: {exc.strerror or exc}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise DataError.single(path, f"not a regular file ({_file_kind(info.st_mode)}); data files must be plain files")
+        cap = limits().file_bytes
+        if info.st_size > cap:
+            raise DataError.single(path, f"file is {info.st_size / 2**20:.1f} MiB, over the limit {how_to_raise('file_mb', _mb_needed(info.st_size))}")
+        with os.fdopen(os.dup(fd), "rb") as f:
+            raw = f.read(cap + 1)
+    except OSError as exc:
+        raise DataError.single(path, f"cannot read: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+    if len(raw) > cap:  # grew while we read it
+        raise DataError.single(path, f"file is over the size limit {how_to_raise('file_mb', _mb_needed(len(raw)))}")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise DataError.single(path, f"not UTF-8 text (byte {exc.start})", line) from None
     return parse_document(text, path)
 
 
+def _mb_needed(size: int) -> float:
+    return float(int(size / 2**20) + 1)
+
+
+def _file_kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
 def parse_document(text: str, path: str | Path = "<string>") -> Document:
-    """Parse YAML text (``path`` only names it in errors). Raises a located DataError for bad YAML."""
+    """Parse YAML text (``path`` only names it in errors). Raises a located DataError for bad YAML,
+    text over the size limit, nesting deeper than the ``depth`` limit, keys that are not scalars, and
+    binary values."""
+    if len(text) > limits().file_bytes:
+        raise DataError.single(path, f"text is over the size limit {how_to_raise('file_mb', _mb_needed(len(text)))}")
     try:
         data = _fast_yaml().load(text)
-    except YAMLError:
+    except RecursionError:
+        raise DataError.single(path, f"nesting too deep to parse {how_to_raise('depth', limits().depth)}") from None
+    except (YAMLError, ValueError, TypeError):
         data = None  # re-parse below with the round-trip parser, whose message and position we report
     else:
-        return Document(Path(path), data, text)
+        doc = Document(Path(path), data, text)
+        _check_structure(doc)
+        return doc
     yaml = YAML(typ="rt")
     try:
         tree = yaml.load(text)
@@ -108,9 +164,67 @@ def parse_document(text: str, path: str | Path = "<string>") -> Document:
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         msg = " ".join(str(x) for x in (exc.context, exc.problem) if x) or "invalid YAML"
         raise DataError.single(path, f"invalid YAML: {msg}", line, col) from None
-    except YAMLError as exc:
+    except RecursionError:
+        raise DataError.single(path, f"nesting too deep to parse {how_to_raise('depth', limits().depth)}") from None
+    except TypeError as exc:
+        if "unhashable" in str(exc):  # YAML's complex keys: `[1, 2]: x`, `{a: 1}: x`
+            raise DataError.single(path, "a key must be a plain name or number, not a list or a map") from None
         raise DataError.single(path, f"invalid YAML: {exc}") from None
-    return Document(Path(path), plain(tree), text, tree)
+    except (YAMLError, ValueError) as exc:
+        raise DataError.single(path, f"invalid YAML: {exc}") from None
+    doc = Document(Path(path), None, text, tree)
+    _check_structure(doc, tree)
+    doc.data = plain(tree)
+    return doc
+
+
+_SCALARS = (str, int, float, bool, type(None))
+
+
+def _check_structure(doc: Document, tree: Any = None) -> None:
+    """Refuse nesting deeper than the ``depth`` limit, keys that are not scalars (YAML's complex keys
+    ``[1, 2]: x``) and binary (``!!binary``) values: no model takes them, and they would reach code that
+    expects names. Iterative, so a deep file cannot exhaust the stack here."""
+    depth = limits().depth
+    stack: list[tuple[Any, tuple]] = [(doc.data if tree is None else tree, ())]
+    while stack:
+        node, loc = stack.pop()
+        if isinstance(node, (dict, list, tuple)) and len(loc) >= depth:
+            # Never build the round-trip tree of a deep file (slow, and it recurses): locate on the text.
+            line, col = _flow_depth_position(doc.text, depth)
+            field = ".".join(str(p) for p in loc[:3]) + ".…"
+            raise DataError.single(doc.path, f"nested deeper than {depth} levels {how_to_raise('depth', depth * 2)}", line, col, field)
+        if isinstance(node, dict):
+            for k, v in node.items():
+                if not isinstance(k, _SCALARS):
+                    raise DataError([doc.problem(loc, f"a key must be a plain name or number, not {_kind(k)}")])
+                stack.append((v, loc + (k,)))
+        elif isinstance(node, (list, tuple)):
+            stack.extend((v, loc + (i,)) for i, v in enumerate(node))
+        elif isinstance(node, (bytes, bytearray)):
+            raise DataError([doc.problem(loc, "binary data (!!binary) is not a valid value here")])
+
+
+def _flow_depth_position(text: str, depth: int) -> tuple[int, int]:
+    """1-based (line, col) of the first flow bracket nested deeper than ``depth`` (quotes are not
+    parsed: a hint for the message, 1:1 when the nesting is in block style)."""
+    level = 0
+    for m in re.finditer(r"[\[\]{}]", text):
+        level += 1 if m.group() in "[{" else -1
+        if level > depth:
+            line = text.count("\n", 0, m.start()) + 1
+            return line, m.start() - (text.rfind("\n", 0, m.start()) + 1) + 1
+    return 1, 1
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, (bytes, bytearray)):
+        return "binary data"
+    if isinstance(value, (tuple, list)):
+        return "a list"
+    if isinstance(value, dict):
+        return "a map"
+    return type(value).__name__
 
 
 def _fast_yaml() -> YAML:
@@ -130,13 +244,58 @@ def plain(node: Any) -> Any:
 
 
 def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
-    """Validate a document against a model; every pydantic error becomes a located Problem."""
+    """Validate a document against a model; every pydantic error becomes a located Problem.
+
+    Booleans where the model wants a number are refused first (pydantic would take ``true`` as 1)."""
+    bad = list(_booleans_for_numbers(model, doc.data, ()))
+    if bad:
+        raise DataError([doc.problem(loc, f"a number is expected, not the boolean {str(v).lower()}") for loc, v in bad])
     try:
         return model.model_validate(doc.data)
     except ValidationError as exc:
         raise DataError(
             [doc.problem(e["loc"], _message(e, model), at_key=e["type"] == "extra_forbidden") for e in exc.errors()]
         ) from None
+
+
+def _booleans_for_numbers(annotation: Any, value: Any, loc: tuple) -> Iterable[tuple[tuple, bool]]:
+    """(loc, value) of every boolean in ``value`` that stands where ``annotation`` wants an int or a float."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is Annotated:
+        yield from _booleans_for_numbers(args[0], value, loc)
+    elif isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        if isinstance(value, dict):
+            for name, field in annotation.model_fields.items():
+                key = field.alias or name
+                if key in value:
+                    yield from _booleans_for_numbers(field.annotation, value[key], loc + (key,))
+    elif origin in (typing.Union, types.UnionType):
+        if isinstance(value, bool):
+            if bool not in args and any(a in (int, float) for a in args):
+                yield loc, value
+        elif isinstance(value, dict):
+            # A union of models (a timeline segment): check against the members that take every key.
+            for member in args:
+                inner = typing.get_args(member)[0] if typing.get_origin(member) is Annotated else member
+                if isinstance(inner, type) and issubclass(inner, BaseModel) and set(value) <= set(inner.model_fields):
+                    yield from _booleans_for_numbers(inner, value, loc)
+                    break
+                if typing.get_origin(inner) is dict:
+                    yield from _booleans_for_numbers(inner, value, loc)
+                    break
+    elif isinstance(value, bool):
+        if annotation in (int, float):
+            yield loc, value
+    elif origin in (list, tuple) and isinstance(value, list):
+        for k, item in enumerate(value):
+            if origin is list or (len(args) == 2 and args[1] is Ellipsis):
+                item_type = args[0] if args else Any
+            else:
+                item_type = args[k] if k < len(args) else Any
+            yield from _booleans_for_numbers(item_type, item, loc + (k,))
+    elif origin is dict and isinstance(value, dict) and len(args) == 2:
+        for key, item in value.items():
+            yield from _booleans_for_numbers(args[1], item, loc + (key,))
 
 
 def _message(err: dict[str, Any], model: type[BaseModel]) -> str:

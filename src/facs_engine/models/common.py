@@ -14,9 +14,10 @@ Unit = Literal["cm"]
 
 
 class Strict(BaseModel):
-    """Base of every data-file model: unknown keys are errors, values are immutable."""
+    """Base of every data-file model: unknown keys are errors, values are immutable, numbers are finite
+    (no ``.nan``/``.inf``). (Booleans given for numbers are refused by :func:`facs_engine.yamlio.validate`.)"""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Block(Strict):

@@ -1,0 +1,130 @@
+"""Reading data files: hostile files are refused with one located line, fast, never by a traceback."""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+
+import pytest
+
+from facs_engine.errors import DataError, FacsError
+from facs_engine.limits import limits, override, with_settings
+from facs_engine.models.action_unit import ActionUnit
+from facs_engine.models.expression import Expression, Timeline
+from facs_engine.yamlio import parse_document, read_document, validate
+
+AU = "schema_version: 1\nau: 12\nname: Lip Corner Puller\n"
+
+
+def refused(text: str, model=ActionUnit) -> str:
+    with pytest.raises(DataError) as info:
+        validate(parse_document(text, "f.yaml"), model)
+    assert len(str(info.value).splitlines()) >= 1
+    return str(info.value)
+
+
+def test_a_fifo_is_refused_without_waiting_for_a_writer(tmp_path):
+    fifo = tmp_path / "f.yaml"
+    os.mkfifo(fifo)
+    result: list[BaseException] = []
+    t = threading.Thread(target=lambda: result.append(_raises(read_document, fifo)), daemon=True)
+    t.start()
+    t.join(5)
+    assert not t.is_alive(), "reading a FIFO hung"
+    assert "not a regular file (a FIFO)" in str(result[0])
+
+
+def test_a_link_to_a_device_is_refused(tmp_path):
+    link = tmp_path / "zero.yaml"
+    link.symlink_to("/dev/zero")
+    assert "not a regular file (a character device)" in str(_raises(read_document, link))
+
+
+def test_a_folder_is_refused(tmp_path):
+    (tmp_path / "d.yaml").mkdir()
+    assert "not a regular file (a folder)" in str(_raises(read_document, tmp_path / "d.yaml"))
+
+
+def test_an_oversized_file_is_refused_before_it_is_read(tmp_path):
+    big = tmp_path / "big.yaml"
+    with open(big, "wb") as f:
+        f.truncate(int(limits().file_bytes) + 10)  # sparse: costs no disk
+    t0 = time.perf_counter()
+    msg = str(_raises(read_document, big))
+    assert time.perf_counter() - t0 < 1.0
+    assert "over the limit" in msg and "--limit file_mb=" in msg
+
+
+def test_the_size_limit_can_be_raised_and_lowered(tmp_path):
+    p = tmp_path / "au.yaml"
+    p.write_text(AU + "description: '" + "x" * 3000 + "'\n")
+    read_document(p)
+    with override(file_mb=0.001):
+        assert "--limit file_mb=1" in str(_raises(read_document, p))
+    read_document(p)
+
+
+def test_limits_parse_and_refuse_bad_settings():
+    assert with_settings(limits(), "frames=10, file_mb=1.5").frames == 10
+    for bad in ("frames", "nope=3", "frames=abc", "frames=0", "file_mb=nan", "file_mb=inf"):
+        with pytest.raises(FacsError):
+            with_settings(limits(), bad)
+
+
+def test_not_utf8_is_located(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_bytes(b"schema_version: 1\nname: \xff\n")
+    assert str(_raises(read_document, p)).startswith(f"{p}:2:1: not UTF-8")
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("[[1, 2, 3]]: 11\n", "a key must be a plain name or number"),
+        ("{rows: [0, 1]}: x\n", "a key must be a plain name or number"),
+        ("? !!binary aGVsbG8=\n: 3\n", "not binary data"),
+        ("schema_version: 1\nau: 12\nname: !!binary aGVsbG8=\n", "binary data"),
+        ("a: " + "[" * 300 + "]" * 300 + "\n", "nest"),
+        ("a: " + "[" * 5000 + "]" * 5000 + "\n", "nest"),
+    ],
+)
+def test_structures_no_model_takes_are_refused(text, expected):
+    assert expected in refused(text)
+
+
+def test_booleans_are_not_numbers():
+    assert refused("schema_version: 1\nau: true\nname: x\n").startswith("f.yaml:2:5: au: a number is expected")
+    assert "muscles.m: a number" in refused(AU + "muscles: {m: true}\n")
+    msg = refused("schema_version: 1\ntimeline: t\nsegments:\n  - {to: {AU1: C}, over: true}\n", Timeline)
+    assert "segments.0.over: a number is expected" in msg
+
+
+@pytest.mark.parametrize("value", [".nan", ".inf", "-.inf"])
+def test_numbers_must_be_finite(value):
+    assert "finite" in refused(AU + f"rotations: {{jaw: {value}}}\n")
+
+
+@pytest.mark.parametrize(
+    "text, model",
+    [("schema_version: 1\nau\t: 12\nname: x\n", ActionUnit), ("schema_version: 1\nau\tx: 12\nname: x\n", ActionUnit),
+     ("schema_version: 1\nexpression: e\naus: {AU1\t: C}\n", Expression),
+     ("schema_version: 1\nexpression: e\naus: {\"AU\t1\": C}\n", Expression)],
+)
+def test_a_tab_inside_a_key_is_accepted_or_refused_cleanly(text, model):
+    try:
+        validate(parse_document(text, "f.yaml"), model)
+    except DataError as exc:
+        assert str(exc).startswith("f.yaml:")
+
+
+def test_a_valid_file_still_reads():
+    validate(parse_document(AU + "muscles: {zygomaticus_major: -0.2}\n", "f.yaml"), ActionUnit)
+
+
+def _raises(fn, *args) -> BaseException:
+    try:
+        fn(*args)
+    except DataError as exc:
+        return exc
+    raise AssertionError("no DataError")
