@@ -128,3 +128,26 @@ def _raises(fn, *args) -> BaseException:
     except DataError as exc:
         return exc
     raise AssertionError("no DataError")
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "a: &a [*a]\n",  # a list that contains itself
+        "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
+        + "".join(f"{c}: &{c} [{', '.join(['*' + p] * 10)}]\n" for p, c in zip("abcdefgh", "bcdefghi")),
+    ],
+)
+def test_alias_bombs_are_refused_fast(text):
+    t0 = time.perf_counter()
+    assert any(m in refused(text) for m in ("too many values", "contains itself"))
+    assert time.perf_counter() - t0 < 2.0
+
+
+@pytest.mark.parametrize("value", ["1e308", "-1e7", "99999999999999999999999"])
+def test_numbers_beyond_any_real_size_are_refused(value):
+    assert "beyond ±1e+06" in refused(AU + f"translations: {{head_forward: {value}}}\n")
+
+
+def test_flow_style_keys_without_positions_are_still_located():
+    assert refused("schema_version: 1\nau: 61\nname: x\ntranslations: {a: 1}\n").startswith("f.yaml:4:")

@@ -109,7 +109,8 @@ class Library:
         try:
             model = validate(doc, KIND_KEYS[kind])
         except DataError:
-            self.broken.add((kind, tree.get(kind)))
+            name = tree.get(kind)
+            self.broken.add((kind, name if isinstance(name, (str, int)) else repr(name)))
             raise
         entry = Entry(model, doc, root)
         table, key = {

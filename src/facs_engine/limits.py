@@ -23,7 +23,8 @@ ENV = "FACS_ENGINE_LIMITS"
 class Limits:
     """The limits, with their defaults.
 
-    file_mb : largest data file read, MiB (the shipped face is 0.03 MiB, a face refined to 100k points 3 MiB)
+    file_mb : largest data file read, MiB (the shipped face is 0.03 MiB, a face refined to 100k points 3 MiB;
+        a face file's own ``subdivision:`` refines at load without the file growing)
     depth : deepest nesting of lists and maps in a data file
     based_on : longest chain of expressions built on one another
     frames : most frames one render plans (100,000 = 69 min at 24 fps)
@@ -32,7 +33,7 @@ class Limits:
     seconds : longest duration of one timeline segment, s
     """
 
-    file_mb: float = 64.0
+    file_mb: float = 16.0
     depth: int = 64
     based_on: int = 64
     frames: int = 100_000

@@ -62,13 +62,15 @@ class Document:
             is_key = (k + 1 < len(loc) and loc[k + 1] == "[key]") or (at_key and k == len(loc) - 1)
             if isinstance(node, CommentedMap) and part in node:
                 pos = node.lc.key(part) if is_key or not _has_value_pos(node, part) else node.lc.value(part)
-                line, col = pos[0] + 1, pos[1] + 1
+                if pos and pos[0] is not None:  # ruamel keeps no position for some flow-style keys
+                    line, col = pos[0] + 1, pos[1] + 1
                 parts.append(str(part))
                 node = node[part]
                 continue
             if isinstance(node, CommentedSeq) and isinstance(part, int) and 0 <= part < len(node):
                 pos = node.lc.item(part)
-                line, col = pos[0] + 1, pos[1] + 1
+                if pos and pos[0] is not None:
+                    line, col = pos[0] + 1, pos[1] + 1
                 parts.append(str(part))
                 node = node[part]
                 continue
@@ -186,10 +188,19 @@ def _check_structure(doc: Document, tree: Any = None) -> None:
     ``[1, 2]: x``) and binary (``!!binary``) values: no model takes them, and they would reach code that
     expects names. Iterative, so a deep file cannot exhaust the stack here."""
     depth = limits().depth
-    stack: list[tuple[Any, tuple]] = [(doc.data if tree is None else tree, ())]
+    # YAML aliases share nodes, so a small file can stand for an exponential (or recursive) structure
+    # ("billion laughs"); every model walks the expanded structure, so count it expanded.
+    budget = max(200_000, 20 * len(doc.text))
+    root = doc.data if tree is None else tree
+    stack: list[tuple[Any, tuple]] = [(root, ())]
     while stack:
         node, loc = stack.pop()
+        budget -= 1
+        if budget < 0:
+            raise DataError.single(doc.path, "the file expands to too many values (YAML aliases repeating or containing themselves)")
         if isinstance(node, (dict, list, tuple)) and len(loc) >= depth:
+            if _contains_itself(root, loc):
+                raise DataError.single(doc.path, "a YAML alias contains itself (a value that never ends)")
             # Never build the round-trip tree of a deep file (slow, and it recurses): locate on the text.
             line, col = _flow_depth_position(doc.text, depth)
             field = ".".join(str(p) for p in loc[:3]) + ".…"
@@ -203,6 +214,18 @@ def _check_structure(doc: Document, tree: Any = None) -> None:
             stack.extend((v, loc + (i,)) for i, v in enumerate(node))
         elif isinstance(node, (bytes, bytearray)):
             raise DataError([doc.problem(loc, "binary data (!!binary) is not a valid value here")])
+
+
+def _contains_itself(root: Any, loc: tuple) -> bool:
+    """Whether the path ``loc`` from ``root`` passes through the same container twice."""
+    seen: set[int] = set()
+    node = root
+    for part in loc:
+        if id(node) in seen:
+            return True
+        seen.add(id(node))
+        node = node[part]
+    return id(node) in seen
 
 
 def _flow_depth_position(text: str, depth: int) -> tuple[int, int]:
@@ -246,16 +269,37 @@ def plain(node: Any) -> Any:
 def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
     """Validate a document against a model; every pydantic error becomes a located Problem.
 
-    Booleans where the model wants a number are refused first (pydantic would take ``true`` as 1)."""
-    bad = list(_booleans_for_numbers(model, doc.data, ()))
+    Numbers are checked first: a boolean where the model wants a number (pydantic would take ``true``
+    as 1), and any number beyond ``MAX_MAGNITUDE`` (cm, degrees, seconds: nothing real comes close,
+    and such values overflow the float32 geometry)."""
+    bad = [doc.problem(loc, f"a number is expected, not the boolean {str(v).lower()}") for loc, v in _booleans_for_numbers(model, doc.data, ())]
+    bad += [doc.problem(loc, f"{v:g} is beyond ±{MAX_MAGNITUDE:g}, the largest magnitude a data file may hold") for loc, v in _huge_numbers(doc.data)]
     if bad:
-        raise DataError([doc.problem(loc, f"a number is expected, not the boolean {str(v).lower()}") for loc, v in bad])
+        raise DataError(bad)
     try:
         return model.model_validate(doc.data)
     except ValidationError as exc:
         raise DataError(
             [doc.problem(e["loc"], _message(e, model), at_key=e["type"] == "extra_forbidden") for e in exc.errors()]
         ) from None
+
+
+#: The largest magnitude of any number in a data file (cm, degrees, seconds, counts).
+MAX_MAGNITUDE = 1e6
+
+
+def _huge_numbers(data: Any) -> Iterable[tuple[tuple, float]]:
+    """(loc, value) of the numbers in ``data`` whose magnitude exceeds MAX_MAGNITUDE (NaN and inf are
+    left to the models, which refuse them as not finite)."""
+    stack: list[tuple[Any, tuple]] = [(data, ())]
+    while stack:
+        node, loc = stack.pop()
+        if isinstance(node, dict):
+            stack.extend((v, loc + (k,)) for k, v in node.items())
+        elif isinstance(node, list):
+            stack.extend((v, loc + (i,)) for i, v in enumerate(node))
+        elif isinstance(node, (int, float)) and not isinstance(node, bool) and abs(node) > MAX_MAGNITUDE and abs(node) != float("inf"):
+            yield loc, float(node)
 
 
 def _booleans_for_numbers(annotation: Any, value: Any, loc: tuple) -> Iterable[tuple[tuple, bool]]:
