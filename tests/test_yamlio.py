@@ -151,3 +151,30 @@ def test_numbers_beyond_any_real_size_are_refused(value):
 
 def test_flow_style_keys_without_positions_are_still_located():
     assert refused("schema_version: 1\nau: 61\nname: x\ntranslations: {a: 1}\n").startswith("f.yaml:4:")
+
+
+def test_the_same_au_twice_is_refused():
+    msg = refused("schema_version: 1\nexpression: e\naus: {AU12: A, 12: E}\n", Expression)
+    assert "'AU12' and 12 name the same AU AU12" in msg
+    refused("schema_version: 1\ntimeline: t\nsegments:\n  - {to: {L12: A, L12C: E}, over: 1}\n", Timeline)
+
+
+@pytest.mark.parametrize("segment, expected", [
+    ("{hold: 1e308}", "beyond"),
+    ("{to: smile, over: .inf}", "finite"),
+    ("{hold: 416666}", "longer than a segment may be"),
+    ("{event: {AU1: C}, onset: 1, apex: 1e9, offset: 1}", "beyond"),
+    ("{event: {AU1: C}, onset: 1, apex: 9e5, offset: 1}", "longer than a segment may be"),
+    ("{hold: 3000}", "frames"),
+])
+def test_timelines_are_bounded_before_planning(segment, expected):
+    text = f"schema_version: 1\ntimeline: t\nfps: 60\nsegments:\n  - {segment}\n"
+    t0 = time.perf_counter()
+    assert expected in refused(text, Timeline)
+    assert time.perf_counter() - t0 < 1.0
+
+
+def test_a_raised_frame_limit_admits_a_long_timeline():
+    text = "schema_version: 1\ntimeline: t\nfps: 60\nsegments:\n  - {hold: 3000}\n"
+    with override(frames=200_000):
+        validate(parse_document(text, "f.yaml"), Timeline)

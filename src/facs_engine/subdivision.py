@@ -95,8 +95,6 @@ from .models.face import FaceRig, Lattice, SubdivisionStep
 
 #: Tolerance on parametric coordinates (they are exact binary fractions; this only absorbs input noise).
 TOL = 1e-9
-#: Largest designed half a refinement may produce (points), so a typo in ``levels`` cannot eat the memory.
-MAX_POINTS = 60_000_000
 
 
 # -- one direction -------------------------------------------------------------------------------------
@@ -263,8 +261,12 @@ def feature_lines(face: FaceRig) -> tuple[list[int], list[int]]:
 
 
 def _guard(points: int) -> None:
-    if points > MAX_POINTS:
-        raise FacsError(f"refinement would make {points} lattice points (more than {MAX_POINTS}); use fewer levels")
+    """Refuse, before any work, a refinement over the ``points`` limit (a typo in ``levels`` must not
+    eat the memory: each level doubles the range)."""
+    from .limits import how_to_raise, limits
+
+    if points > limits().points:
+        raise FacsError(f"refinement would make {points:,} lattice points; use fewer levels or a smaller range {how_to_raise('points', points)}")
 
 
 # -- re-indexing ---------------------------------------------------------------------------------------

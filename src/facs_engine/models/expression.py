@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import BeforeValidator, Discriminator, Field, StringConstraints, Tag, model_validator
 
 from ..intensity import parse_au_ref, parse_intensity
+from ..limits import how_to_raise, limits
 from .common import SCHEMA_VERSION, Strict
 
 #: A 0..1 intensity, given as a number or a FACS letter A-E.
@@ -26,6 +27,25 @@ def _au_key(v: object) -> object:
 
 #: An AU key: ``AU12`` (both sides), ``L12`` or ``R12`` (one side).
 AUKey = Annotated[str, BeforeValidator(_au_key)]
+
+
+def _distinct_au_keys(v: object) -> object:
+    """Refuse two keys that name the same AU (``{AU12: A, 12: E}``): one would silently win."""
+    if isinstance(v, dict):
+        seen: dict[str, object] = {}
+        for key in v:
+            try:
+                canonical = _au_key(key)
+            except ValueError:
+                continue  # reported by the key's own validation
+            if isinstance(canonical, str) and canonical in seen:
+                raise ValueError(f"{seen[canonical]!r} and {key!r} name the same AU {canonical}; give it once")
+            seen[canonical] = key
+    return v
+
+
+#: AU -> intensity, each AU once.
+AUIntensities = Annotated[dict[AUKey, Intensity], BeforeValidator(_distinct_au_keys)]
 Name = Annotated[str, StringConstraints(pattern=r"^[A-Za-z0-9_.-]+$")]
 
 
@@ -39,7 +59,7 @@ class Expression(Strict):
     expression: Name = Field(description="the expression's name")
     description: str = ""
     based_on: list[Name] = Field(default_factory=list, description="expressions whose AUs this one starts from")
-    aus: dict[AUKey, Intensity] = Field(default_factory=dict, description="AU -> intensity")
+    aus: AUIntensities = Field(default_factory=dict, description="AU -> intensity")
 
 
 Ease = Literal["linear", "ease_in_out"]
@@ -49,7 +69,7 @@ def _target_kind(v: object) -> str:
 
 #: A segment's target: an expression name or explicit AU intensities.
 Target = Annotated[
-    Annotated[Name, Tag("name")] | Annotated[dict[AUKey, Intensity], Tag("aus")],
+    Annotated[Name, Tag("name")] | Annotated[AUIntensities, Tag("aus")],
     Discriminator(_target_kind),
 ]
 
@@ -110,9 +130,21 @@ class Timeline(Strict):
 
     @model_validator(mode="after")
     def _frames(self) -> "Timeline":
+        # Durations are bounded before any product with fps (1e308 s would overflow), and the total is
+        # bounded before anything is planned (a render allocates per frame).
+        lim = limits()
+        total = 0
         for k, seg in enumerate(self.segments):
-            for field in ("over", "hold", "onset", "offset"):
+            for field in ("over", "hold", "onset", "apex", "offset"):
                 t = getattr(seg, field, None)
-                if t is not None and round(t * self.fps) < 1:
+                if t is None:
+                    continue
+                if t > lim.seconds:
+                    raise ValueError(f"segments.{k}.{field}: {t:g} s is longer than a segment may be {how_to_raise('seconds', t)}")
+                n = round(t * self.fps)
+                if n < 1 and field != "apex":
                     raise ValueError(f"segments.{k}.{field}: {t:g} s is less than one frame at {self.fps:g} fps")
+                total += n
+        if total > lim.frames:
+            raise ValueError(f"the timeline makes {total:,} frames at {self.fps:g} fps {how_to_raise('frames', total)}")
         return self
