@@ -178,3 +178,41 @@ def test_a_raised_frame_limit_admits_a_long_timeline():
     text = "schema_version: 1\ntimeline: t\nfps: 60\nsegments:\n  - {hold: 3000}\n"
     with override(frames=200_000):
         validate(parse_document(text, "f.yaml"), Timeline)
+
+
+def test_based_on_is_resolved_in_linear_time(tmp_path):
+    # 40 expressions, each built on the next one twice: exponential for a naive walk.
+    for k in range(40):
+        bases = f"[e{k + 1}, e{k + 1}]" if k < 39 else "[]"
+        (tmp_path / f"e{k}.yaml").write_text(f"schema_version: 1\nexpression: e{k}\nbased_on: {bases}\naus: {{AU{1 + k % 2}: 0.{k % 9 + 1}}}\n")
+    from facs_engine.library import Library
+
+    t0 = time.perf_counter()
+    lib = Library.load([tmp_path])
+    assert lib.expression_aus("e0")
+    assert time.perf_counter() - t0 < 5.0
+
+
+def test_a_long_based_on_chain_is_refused_without_recursion(tmp_path):
+    n = 1000
+    for k in range(n):
+        bases = f"[c{k + 1}]" if k < n - 1 else "[]"
+        (tmp_path / f"c{k}.yaml").write_text(f"schema_version: 1\nexpression: c{k}\nbased_on: {bases}\n")
+    from facs_engine.library import Library
+
+    with pytest.raises(DataError) as info:
+        Library.load([tmp_path])
+    assert "built on one another" in str(info.value) and "--limit based_on=" in str(info.value)
+    with override(based_on=2000):
+        lib = Library.load([tmp_path])
+        assert lib.expression_aus("c0") == {}
+
+
+def test_cycles_are_reported_once(tmp_path):
+    for a, b in (("x", "y"), ("y", "z"), ("z", "x")):
+        (tmp_path / f"{a}.yaml").write_text(f"schema_version: 1\nexpression: {a}\nbased_on: [{b}]\n")
+    from facs_engine.library import Library
+
+    with pytest.raises(DataError) as info:
+        Library.load([tmp_path])
+    assert str(info.value).count("reference cycle") == 1

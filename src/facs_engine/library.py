@@ -15,6 +15,7 @@ from pydantic import BaseModel
 
 from .checks import face_findings
 from .errors import DataError, Problem
+from .limits import how_to_raise, limits
 from .intensity import AURef, parse_au_ref
 from .models.action_unit import ActionUnit
 from .models.expression import Apex, Expression, GoTo, Timeline
@@ -62,6 +63,8 @@ class Library:
     #: whether the shipped library came first.
     sources: tuple[Path, ...] = ()
     shipped: bool = True
+    #: expression name -> merged AU intensities (see :meth:`expression_aus`).
+    _merged: dict = field(default_factory=dict, repr=False, compare=False)
 
     # -- loading ---------------------------------------------------------------------------------
     @classmethod
@@ -190,27 +193,42 @@ class Library:
         return out
 
     def _cycles(self) -> list[Problem]:
-        out, done = [], set()
+        """Reference cycles and over-long chains of ``based_on``, by one iterative depth-first walk
+        (linear in the files and references: no recursion, no walk repeated per start)."""
+        out: list[Problem] = []
+        state: dict[str, int] = {}  # 1 on the current path, 2 done
+        height: dict[str, int] = {}  # longest chain of bases below an expression (0: no bases)
+        max_chain = limits().based_on
         for start in sorted(self.expressions):
-            stack: list[str] = []
-
-            def visit(name: str) -> None:
-                if name in stack:
-                    cycle = stack[stack.index(name):] + [name]
-                    if frozenset(cycle) not in done:
-                        done.add(frozenset(cycle))
-                        e = self.expressions[cycle[0]]
-                        k = e.model.based_on.index(cycle[1])
-                        out.append(e.problem(("based_on", k), "reference cycle: " + " -> ".join(cycle)))
-                    return
-                if name not in self.expressions:
-                    return
-                stack.append(name)
-                for b in self.expressions[name].model.based_on:
-                    visit(b)
-                stack.pop()
-
-            visit(start)
+            if start in state:
+                continue
+            path: list[str] = [start]
+            edges: list[list[str]] = [list(reversed(self.expressions[start].model.based_on))]
+            state[start] = 1
+            while path:
+                name = path[-1]
+                if edges[-1]:
+                    base = edges[-1].pop()
+                    if base not in self.expressions:
+                        continue  # unknown: reported by the reference check
+                    if state.get(base) == 1:
+                        cycle = path[path.index(base):] + [base]
+                        e = self.expressions[cycle[-2]]
+                        out.append(e.problem(("based_on", e.model.based_on.index(base)), "reference cycle: " + " -> ".join(cycle)))
+                    elif base not in state:
+                        state[base] = 1
+                        path.append(base)
+                        edges.append(list(reversed(self.expressions[base].model.based_on)))
+                    continue
+                bases = [b for b in self.expressions[name].model.based_on if b in height]
+                height[name] = 1 + max((height[b] for b in bases), default=-1)
+                if height[name] > max_chain:
+                    out.append(self.expressions[name].problem(
+                        ("based_on",), f"a chain of {height[name]} expressions built on one another {how_to_raise('based_on', height[name])}"))
+                    height[name] = -(10**9)  # report the chain once, at its deepest file
+                state[name] = 2
+                path.pop()
+                edges.pop()
         return out
 
     def with_paths(self, paths: Iterable[str | Path], actuator_kinds: dict | None = None) -> "Library":
@@ -239,17 +257,41 @@ class Library:
         return {n: e.model for n, e in sorted(self.aus.items())}
 
     def expression_aus(self, name: str) -> dict[AURef, float]:
-        """An expression's AU intensities with ``based_on`` merged (bases first, later wins, own AUs last)."""
+        """An expression's AU intensities with ``based_on`` merged (bases first, later wins, own AUs last).
+
+        Memoised, so a library whose expressions share bases resolves in time linear in its files."""
         from .errors import FacsError
 
         if name not in self.expressions:
             raise FacsError(f"unknown expression {name!r}" + did_you_mean(name, self.expressions))
-        ex = self.expressions[name].model
-        out: dict[AURef, float] = {}
-        for base in ex.based_on:
-            out.update(self.expression_aus(base))
-        out.update(aus_from_keys(ex.aus))
-        return out
+        cache = self._merged
+        if name not in cache:
+            # Post-order without recursion: a base is merged before whatever is built on it.
+            todo: list[tuple[str, bool]] = [(name, False)]
+            on_path: set[str] = set()
+            while todo:
+                item, ready = todo.pop()
+                if item in cache:
+                    continue
+                ex = self.expressions[item].model
+                if ready:
+                    merged: dict[AURef, float] = {}
+                    for base in ex.based_on:
+                        merged.update(cache.get(base, {}))
+                    merged.update(aus_from_keys(ex.aus))
+                    cache[item] = merged
+                    on_path.discard(item)
+                    continue
+                if item in on_path:
+                    raise FacsError(f"expression {item!r}: reference cycle in based_on")
+                on_path.add(item)
+                todo.append((item, True))
+                for base in reversed(ex.based_on):
+                    if base not in self.expressions:
+                        raise FacsError(f"expression {item!r}: unknown base {base!r}" + did_you_mean(base, self.expressions))
+                    if base not in cache:
+                        todo.append((base, False))
+        return dict(cache[name])
 
     def target_aus(self, target: str | dict[str, float]) -> dict[AURef, float]:
         """A segment target (expression name or AU mapping) as AU intensities."""
