@@ -9,14 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import facs_engine_plugins.atomic as atomic
+import facs_engine.atomic as atomic
 from facs_engine.backend import run_backend
 from facs_engine.errors import FacsError
 from facs_engine.face_mesh import build_face_mesh
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.normals import VertexNormals
-from facs_engine_plugins.atomic import write_atomic
-from facs_engine_plugins.obj_sequence import ObjSequence, format_int_lines, format_row_blocks, format_rows
+from facs_engine.formats.obj import format_int_lines, format_row_blocks, format_rows
+from facs_engine_plugins.obj_sequence import ObjSequence
 
 ACTUATORS = ("cheek_puller.L", "cheek_puller.R", "brow_midline")
 
@@ -54,9 +54,10 @@ def run(out: Path, mesh, frames, frame_count=None, **options) -> ObjSequence:
 
 
 def parse_obj(path: Path) -> dict:
-    """A small strict OBJ reader: v, vn, f (v//vn or v), g, usemtl, mtllib, comments."""
-    out = {"v": [], "vn": [], "f": [], "groups": [], "usemtl": [], "mtllib": [], "f_group": [], "f_mtl": []}
-    group = mtl = None
+    """A small strict OBJ reader: v, vn, vt, f (v/vt/vn, v//vn, v/vt or v), o, g, usemtl, mtllib, comments."""
+    out = {"v": [], "vn": [], "vt": [], "f": [], "objects": [], "groups": [], "usemtl": [], "mtllib": [],
+           "f_object": [], "f_group": [], "f_mtl": []}
+    obj = group = mtl = None
     for line in path.read_text().splitlines():
         if not line or line.startswith("#"):
             continue
@@ -65,10 +66,17 @@ def parse_obj(path: Path) -> dict:
         if key in ("v", "vn"):
             assert len(rest) == 3
             out[key].append([float(x) for x in rest])
+        elif key == "vt":
+            assert len(rest) == 2
+            out[key].append([float(x) for x in rest])
         elif key == "f":
             out["f"].append(rest)
+            out["f_object"].append(obj)
             out["f_group"].append(group)
             out["f_mtl"].append(mtl)
+        elif key == "o":
+            obj = rest[0]
+            out["objects"].append(obj)
         elif key == "g":
             group = rest[0]
             out["groups"].append(group)
@@ -111,12 +119,28 @@ def test_obj_content(tmp_path, mesh):
     assert obj["mtllib"] == ["tiny.mtl"]
     assert len(obj["v"]) == nv and len(obj["vn"]) == nv and len(obj["f"]) == nt
 
-    # f lines: v//vn, 1-based, in range, the mesh's triangles in order.
-    idx = np.array([[tok.split("//") for tok in f] for f in obj["f"]], dtype=np.int64)
+    # f lines: v/vt/vn on the skin (vt index = vertex index), v//vn elsewhere; 1-based; the mesh's triangles in order.
+    ns = mesh.n_skin
+    toks = [[tok.split("/") for tok in f] for f in obj["f"]]
+    idx = np.array([[[int(t[0]), int(t[-1])] for t in f] for f in toks], dtype=np.int64)
     assert idx.shape == (nt, 3, 2)
     assert (idx[..., 0] == idx[..., 1]).all()
     assert idx.min() >= 1 and idx.max() <= nv
     np.testing.assert_array_equal(idx[..., 0] - 1, mesh.triangles)
+    skin_faces = (mesh.triangles < ns).all(axis=1)
+    for f, is_skin in zip(toks, skin_faces):
+        assert all(t[1] == (t[0] if is_skin else "") for t in f)
+
+    # vt: the skin's lattice (col, row) from skin_uv, v flipped to OBJ's upward convention.
+    from facs_engine.uv import skin_uv
+
+    uv = skin_uv(mesh).astype(np.float64)
+    assert len(obj["vt"]) == ns
+    np.testing.assert_allclose(np.array(obj["vt"]), np.c_[uv[:, 0], 1 - uv[:, 1]], atol=1e-6)
+
+    # Objects: one `o` per part group, so Blender splits skin / eyes / teeth by default.
+    assert obj["objects"] == ["skin", "eyes"]
+    assert obj["f_object"] == obj["f_group"]
 
     # Groups: one per Part.group, in mesh order; the tiny face has skin and eyes but no teeth.
     assert obj["groups"] == ["skin", "eyes"]
@@ -149,14 +173,14 @@ def test_without_normals(tmp_path, mesh):
     run(tmp_path, mesh, make_frames(mesh, 1), normals=False)
     obj = parse_obj(tmp_path / "frame_0000.obj")
     assert obj["vn"] == []
-    idx = np.array(obj["f"], dtype=np.int64)
+    idx = np.array([[tok.split("/")[0] for tok in f] for f in obj["f"]], dtype=np.int64)
     np.testing.assert_array_equal(idx - 1, mesh.triangles)
 
 
 def test_threads_give_identical_files(tmp_path, mesh, monkeypatch):
-    import facs_engine_plugins.obj_sequence as mod
+    import facs_engine.formats.obj as mod
 
-    monkeypatch.setattr(mod, "_MIN_ROWS_PER_THREAD", 10)  # the tiny face would stay single-threaded
+    monkeypatch.setattr(mod, "MIN_ROWS_PER_THREAD", 10)  # the tiny face would stay single-threaded
     monkeypatch.setattr(mod, "BLOCK_ROWS", 100)
     frames = make_frames(mesh, 2)
     run(tmp_path / "one", mesh, frames, threads=1)
@@ -196,7 +220,7 @@ def test_manifest(tmp_path, mesh):
     frames = make_frames(mesh, 3)
     run(tmp_path, mesh, frames)
     m = json.loads((tmp_path / "manifest.json").read_text())
-    assert m["format"] == "facs-engine obj sequence" and m["version"] == 1
+    assert m["format"] == "facs-engine obj sequence" and m["version"] == 2
     assert m["name"] == "smile test" and m["face"] == "tiny"
     assert m["fps"] == 24.0 and m["frame_count"] == 3
     assert m["complete"] is True and "error" not in m
@@ -291,7 +315,7 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
 
     def failing(f, chunks):
         calls["n"] += 1
-        if calls["n"] == 3:  # MTL, frame 0, then frame 1: write some bytes, then the disk "fills up"
+        if calls["n"] == 4:  # manifest (complete: false), MTL, frame 0, then frame 1: some bytes, then the disk "fills up"
             f.write(b"v 1.0 2.0 3.0\n")
             f.flush()
             raise OSError(28, "No space left on device")
@@ -311,29 +335,6 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
     assert m["complete"] is False
     assert m["frame_count"] == 1 and [f["file"] for f in m["frames"]] == ["frame_0000.obj"]
     assert "No space left on device" in m["error"]
-
-
-def test_write_atomic(tmp_path):
-    target = tmp_path / "x.bin"
-    assert write_atomic(target, b"hello") == 5
-    assert target.read_bytes() == b"hello"
-    assert write_atomic(target, [b"ab", bytearray(b"cd"), np.frombuffer(b"ef", np.uint8)], fsync=True) == 6
-    assert target.read_bytes() == b"abcdef"
-
-    def chunks():
-        yield b"partial"
-        raise RuntimeError("boom")
-
-    with pytest.raises(RuntimeError):
-        write_atomic(target, chunks())
-    assert target.read_bytes() == b"abcdef"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.bin"]
-
-    with pytest.raises(ValueError):
-        with atomic.atomic_writer(tmp_path / "y.bin") as f:
-            f.write(b"123")
-            raise ValueError
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.bin"]
 
 
 # -- re-runs --------------------------------------------------------------------------------------------
@@ -362,13 +363,88 @@ def test_failed_run_keeps_other_frames(tmp_path, mesh):
     assert m["complete"] is False and m["error"] == "scheduler broke" and m["frame_count"] == 1
 
 
+# -- units and point caches ---------------------------------------------------------------------------
+def test_units_m_scales_positions_not_normals(tmp_path, mesh):
+    frames = make_frames(mesh, 1)
+    run(tmp_path / "cm", mesh, frames, precision=7)
+    run(tmp_path / "m", mesh, frames, units="m", precision=7)
+    cm, m = parse_obj(tmp_path / "cm" / "frame_0000.obj"), parse_obj(tmp_path / "m" / "frame_0000.obj")
+    np.testing.assert_array_equal(np.array(m["v"]), np.round(frames[0].vertices.astype(np.float64) * 0.01, 7))
+    assert m["vn"] == cm["vn"] and m["f"] == cm["f"]
+    manifest = json.loads((tmp_path / "m" / "manifest.json").read_text())
+    assert manifest["units"] == "m"
+    assert "units m" in (tmp_path / "m" / "frame_0000.obj").read_text().splitlines()[0]
+
+
+@pytest.mark.parametrize("fmt", ["pc2", "mdd"])
+def test_point_cache_per_object(tmp_path, mesh, fmt):
+    from facs_engine.formats.mdd import read_mdd
+    from facs_engine.formats.pc2 import read_pc2
+
+    frames = make_frames(mesh, 4)
+    run(tmp_path, mesh, frames, cache=fmt, units="m")
+    m = json.loads((tmp_path / "manifest.json").read_text())
+    assert m["complete"] is True
+    assert m["caches"] == {"skin": f"smile_test.skin.{fmt}", "eyes": f"smile_test.eyes.{fmt}"}
+    assert m["objects"] == {"skin": mesh.n_skin, "eyes": len(mesh.rest) - mesh.n_skin}
+    all_v = np.stack([f.vertices.astype(np.float64) * 0.01 for f in frames]).astype(np.float32)
+    for obj, rows in (("skin", slice(0, mesh.n_skin)), ("eyes", slice(mesh.n_skin, None))):
+        path = tmp_path / m["caches"][obj]
+        if fmt == "pc2":
+            got, start, rate = read_pc2(path)
+            assert (start, rate) == (0.0, 1.0)
+        else:
+            got, times = read_mdd(path)
+            np.testing.assert_allclose(times, [f.time for f in frames], rtol=1e-6)
+        np.testing.assert_array_equal(got, all_v[:, rows])
+        # Frame 0 of the cache is frame 0's OBJ object, vertex for vertex.
+        np.testing.assert_allclose(got[0], np.array(parse_obj(tmp_path / "frame_0000.obj")["v"])[rows], atol=1e-5)
+    assert not [p for p in tmp_path.iterdir() if atomic.is_temp_name(p.name)]
+
+    # A re-run without a cache (or with the other format) removes the caches it did not write.
+    run(tmp_path, mesh, frames)
+    assert not list(tmp_path.glob("*.pc2")) + list(tmp_path.glob("*.mdd"))
+
+
+def test_failed_run_writes_no_cache(tmp_path, mesh):
+    def frames():
+        yield from make_frames(mesh, 2)
+        raise RuntimeError("scheduler broke")
+
+    with pytest.raises(RuntimeError):
+        run(tmp_path, mesh, frames(), frame_count=4, cache="pc2")
+    assert not list(tmp_path.glob("*.pc2"))
+    assert not [p for p in tmp_path.iterdir() if atomic.is_temp_name(p.name)]
+    assert json.loads((tmp_path / "manifest.json").read_text())["caches"] == {}
+
+
+# -- outputs that never lie ---------------------------------------------------------------------------
+def test_start_invalidates_the_old_manifest_and_removes_killed_runs_temp_files(tmp_path, mesh):
+    run(tmp_path, mesh, make_frames(mesh, 3))
+    assert json.loads((tmp_path / "manifest.json").read_text())["complete"] is True
+    leftovers = [atomic.temp_name(tmp_path / n) for n in ("frame_0001.obj", "manifest.json", "tiny.mtl", "smile_test.skin.pc2")]
+    for p in leftovers:
+        p.write_bytes(b"half a file")
+    other = atomic.temp_name(tmp_path / "notes.txt")
+    other.write_bytes(b"not ours")
+
+    b = backend(tmp_path)
+    b.start(make_info(mesh, 3))
+    m = json.loads((tmp_path / "manifest.json").read_text())  # as a kill right after start would leave it
+    assert m["complete"] is False and m["frames"] == [] and "not finished" in m["error"]
+    assert not any(p.exists() for p in leftovers) and other.exists()
+    b.finish(None)
+
+
 # -- options and registration -------------------------------------------------------------------------
 def test_unknown_option_is_a_user_error():
     with pytest.raises(FacsError, match="bogus: unknown option"):
         ObjSequence.parse_options({"bogus": 1})
 
 
-@pytest.mark.parametrize("settings", [{"precision": 0}, {"precision": 10}, {"prefix": "../x"}, {"prefix": "a/b"}])
+@pytest.mark.parametrize(
+    "settings", [{"precision": 0}, {"precision": 10}, {"prefix": "../x"}, {"prefix": "a/b"}, {"units": "mm"}, {"cache": "abc"}]
+)
 def test_bad_option_values(settings):
     with pytest.raises(FacsError, match="backend obj"):
         ObjSequence.parse_options(settings)
@@ -377,6 +453,7 @@ def test_bad_option_values(settings):
 def test_options_defaults():
     opts = ObjSequence.parse_options({})
     assert (opts.normals, opts.precision, opts.prefix, opts.fsync, opts.threads) == (True, 5, "frame_", False, 0)
+    assert (opts.uv, opts.units, opts.cache) == (True, "cm", "none")
 
 
 def test_needs_output_folder(mesh):

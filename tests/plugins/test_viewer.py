@@ -132,9 +132,9 @@ def shipped():
 
 
 def _headless(rig, vertices, size=(256, 256)) -> np.ndarray:
-    from facs_engine_plugins.gl_scene import SceneRenderer
+    from facs_engine_plugins.gl.scene import SceneRenderer
 
-    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases, gl="osmesa")
+    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases)
     try:
         return r.image(vertices, "front")
     finally:
@@ -195,7 +195,11 @@ def test_au_slider_moves_in_the_panel(driven):
 
 
 def test_screenshot_key_and_viewer_backend_write_pngs(driven):
-    from facs_engine_plugins.png import read_png
+    from PIL import Image
+
+    def read_png(path):
+        with Image.open(path) as im:
+            return np.asarray(im)
 
     out, _ = driven
     shot = read_png(out / "viewer_0000.png")
