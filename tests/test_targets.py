@@ -70,7 +70,7 @@ def test_file_errors_are_one_line(tiny_library, tmp_path):
 def test_target_files_dispatch_on_their_suffix(tiny_library, tmp_path, monkeypatch):
     seen = []
 
-    def read_table(path, library, fps):
+    def read_table(path, library, fps, options=None):
         seen.append(path)
         return Target(path.stem, Plan.still({AURef(1): 0.5}), fps or 30.0, "capture")
 

@@ -23,7 +23,7 @@ from .errors import FacsError
 ENTRY_POINT_GROUP = "facs_engine"
 
 #: The core's plugin modules (as llm lists its default plugins): actuator kinds, the ``subdivide`` command.
-BUILTIN_PLUGINS = ("facs_engine.actuators", "facs_engine.subdivision_cli", "facs_engine.capture.commands")
+BUILTIN_PLUGINS = ("facs_engine.actuators", "facs_engine.subdivision_cli", "facs_engine.capture_cli")
 
 _DEFAULT: Plugins | None = None
 

@@ -74,7 +74,7 @@ def read_table(path: str | Path, options: dict[str, Any] | CaptureOptions | None
             "ARKit blendshape names, or 'time' plus AU columns",
         )
     if library is None:
-        from ..api import load_library
+        from ..library import load_library
 
         library = load_library()
     return READERS[fmt].read(tf, opts, set(library.aus))
@@ -94,7 +94,7 @@ def table_frames(table: CaptureTable, fps: float | None = None, options=None, li
     """Gate, smooth, resample and convert a table into per-frame AU states (zeros dropped)."""
     opts = capture_options(options)
     if library is None:
-        from ..api import load_library
+        from ..library import load_library
 
         library = load_library()
     if len(table.times) == 0:

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import sys
 
-from ..hookspecs import hookimpl
+from .hookspecs import hookimpl
 
 
 def _send(args) -> int:
-    from ..keyvalue import parse_settings
-    from ..library import load_library
-    from . import read_table, table_frames
-    from .send import messages, send
+    from .keyvalue import parse_settings
+    from .library import load_library
+    from .capture import read_table, table_frames
+    from .capture.send import messages, send
 
     library = load_library()
     capture = {**parse_settings(args.capture), **({"format": args.table_format} if args.table_format else {})}
