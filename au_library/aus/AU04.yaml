@@ -6,3 +6,6 @@ muscles:
   corrugator_supercilii: -0.25
   depressor_supercilii: -0.25
   procerus: -0.2
+wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
+  glabella_furrows: 1.0
+  brow_bulge: 1.0

@@ -5,3 +5,6 @@ description: "Orbicularis oculi, pars orbitalis: lifts the cheek and gathers the
 muscles:
   orbicularis_oculi_orbital: -0.25
   orbicularis_oculi_palpebral_lower: -0.3
+wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
+  crows_feet: 1.0
+  lower_lid_bulge: 1.0

@@ -6,3 +6,6 @@ muscles:
   levator_labii_alaeque_nasi: -0.1
   nasalis: 0.5
   procerus: -0.1
+wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
+  nose_bridge_lines: 1.0
+  nose_side_lines: 1.0

@@ -4,3 +4,5 @@ name: Lip Corner Puller
 description: "Zygomaticus major: pulls the mouth corners up and out toward the cheekbones."
 muscles:
   zygomaticus_major: -0.16
+wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
+  nasolabial_fold: 0.8

@@ -370,3 +370,117 @@ muscles:
     radius: 3.3
     block: {rows: [31, 44], cols: [0, 13]}   # rows subnasale..mentolabial
     params: {semi_axes: [3.8, 2.0, 2.5], gain: [0.6, 0.15, 0.0], push: [0.0, 0.0, 0.8]}
+appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); docs/appearance.md
+  base_color: [0.86, 0.66, 0.56]
+  layers:
+    # subtle regional tints first, then the features
+    cheeks:
+      shape: {kind: blob, center: [11, 24.5], sigma: [2.6, 1.6]}
+      color: [0.89, 0.57, 0.52]
+      opacity: 0.35
+    nose:
+      shape: {kind: blob, center: [0, 27.0], sigma: [1.8, 1.1]}
+      color: [0.88, 0.58, 0.52]
+      opacity: 0.3
+    lids:   # faintly pink-brown, never dark (dark lids read as a squint)
+      shape: {kind: blob, center: [9, 13.0], sigma: [2.8, 1.0]}
+      color: [0.82, 0.60, 0.56]
+      opacity: 0.3
+    lips:   # the vermilion: cupid's bow on the upper border, corners that taper
+      shape:
+        kind: outline
+        points: [[0, 33.4], [0.7, 33.15], [1.3, 32.95], [2.3, 33.2], [4.3, 33.75], [6.0, 34.7], [7.15, 36.0], [7.3, 38.0], [7.15, 40.0], [6.0, 41.6], [4.0, 42.55], [2.0, 42.95], [0, 43.05]]
+        softness: 0.35
+      color: [0.74, 0.41, 0.40]
+      opacity: 0.95
+      fade: [[0, 1.0], [5.0, 1.0], [7.3, 0.45]]
+    eyebrows:   # a hair band along the brow ridge: sparse head, dense body, thin fading tail
+      shape:
+        kind: band
+        points: [[4.2, 10.25], [6.5, 9.85], [10.0, 9.55], [12.5, 9.6], [15.0, 10.45]]
+        width: [1.0, 1.1, 1.0, 0.8, 0.35]
+        density: [0.45, 0.85, 0.9, 0.75, 0.3]
+        softness: 0.3
+      color: [0.22, 0.15, 0.11]
+      opacity: 0.9
+  wrinkles:
+    forehead_lines_medial:   # AU1: horizontal lines over the middle of the forehead
+      pattern: {kind: lines, origin: [0, 6.7], spacing: 0.75, width: 0.09, bend: -0.006}
+      area:
+        kind: outline
+        points: [[0, 5.1], [5.0, 5.2], [7.5, 6.8], [5.5, 8.6], [0, 8.5]]
+        softness: 1.2
+      depth: 0.05
+      darken: 0.3
+    forehead_lines_lateral:   # AU2: the same lines over the outer forehead
+      pattern: {kind: lines, origin: [0, 6.7], spacing: 0.75, width: 0.09, bend: -0.006}
+      area: {kind: blob, center: [10, 6.9], sigma: [2.6, 1.1]}
+      depth: 0.05
+      darken: 0.3
+    glabella_furrows:   # AU4: vertical furrows between the brows
+      pattern: {kind: lines, origin: [0.9, 10.0], angle_deg: 84, spacing: 1.0, width: 0.12, count: 1}
+      area: {kind: blob, center: [0.9, 10.3], sigma: [0.9, 1.3]}
+      depth: 0.09
+      darken: 0.4
+    brow_bulge:   # AU4: skin bunched above the inner brow
+      pattern: {kind: bulge, center: [3.5, 8.8], sigma: [1.6, 0.7], angle_deg: -15}
+      depth: 0.12
+    nose_bridge_lines:   # AU9: horizontal wrinkles across the root of the nose
+      pattern: {kind: lines, origin: [0, 18.0], angle_deg: 8, spacing: 1.2, width: 0.22}
+      area:
+        kind: outline
+        points: [[0, 15.0], [3.0, 15.5], [3.4, 21.5], [0, 21.8]]
+        softness: 1.0
+      depth: 0.05
+      darken: 0.35
+    nose_side_lines:   # AU9: oblique wrinkles down the side of the nose
+      pattern: {kind: lines, origin: [4, 22.0], angle_deg: 65, spacing: 0.55, width: 0.1}
+      area: {kind: blob, center: [3.5, 23.5], sigma: [0.9, 1.4]}
+      depth: 0.05
+      darken: 0.3
+    crows_feet:   # AU6: lines fanning out from the outer eye corner
+      pattern: {kind: radial, center: [13.2, 18.0], angles_deg: [-40, 40], count: 4, inner: 0.9, outer: 3.6, width: 0.13}
+      depth: 0.06
+      darken: 0.35
+    lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it
+      pattern:
+        kind: fold
+        points: [[6.0, 23.2], [9, 23.5], [12.5, 23.1]]
+        width: 0.22
+        strength: [0.4, 1.0, 0.5]
+        bulge: 1.2
+        bulge_side: left
+        bulge_width: 0.6
+      depth: 0.08
+      darken: 0.2
+    nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner
+      pattern:
+        kind: fold
+        points: [[4.4, 29.0], [5.6, 32.4], [7.4, 35.0], [8.5, 40.0], [8.9, 44.0]]
+        width: [0.18, 0.26, 0.3, 0.28, 0.18]
+        strength: [0.6, 1.0, 1.0, 0.8, 0.25]
+        bulge: 0.8
+        bulge_side: left
+        bulge_width: 0.8
+      depth: 0.12
+      darken: 0.3
+    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss
+      pattern: {kind: pits, spacing: 0.45, size: 0.09, seed: 17}
+      area:
+        kind: outline
+        points: [[0, 44.4], [2.4, 44.6], [3.4, 45.6], [2.6, 46.7], [0, 46.9]]
+        softness: 0.8
+      depth: 0.04
+      darken: 0.2
+    mentolabial_furrow:   # AU17: the furrow under the lower lip deepens
+      pattern:
+        kind: fold
+        points: [[0, 43.9], [2.5, 43.8], [4.0, 43.3]]
+        width: 0.25
+        strength: [1.0, 0.8, 0.2]
+      depth: 0.08
+      darken: 0.25
+    dimple:   # AU14: the dimple beside the tightened mouth corner
+      pattern: {kind: dimple, center: [8.6, 38.0], sigma: [0.45, 1.8]}
+      depth: 0.1
+      darken: 0.3

@@ -24,11 +24,14 @@ Run:  python au_library/faces/design_default.py      (numpy only; deterministic 
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import default_appearance  # noqa: E402  (the appearance section lives beside this script)
 
 # --------------------------------------------------------------------------------------------
 # Key proportions (cm)
@@ -677,6 +680,7 @@ def face_yaml() -> str:
                      f"# rows {ROWS[b['rows'][0]][0]}..{ROWS[b['rows'][1]][0]}")
         if mu.get("params"):
             lines.append(f"    params: {_fmt(mu['params'])}")
+    lines += default_appearance.appearance_lines(ROW, COL)  # colour and wrinkle maps: a separate module
     return "\n".join(lines) + "\n"
 
 

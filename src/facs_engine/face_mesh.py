@@ -38,6 +38,8 @@ class FaceMesh:
     """Rest geometry and fixed topology of a head.
 
     rest : (V, 3) float64, cm; triangles : (T, 3) int32; the skin occupies vertices 0..skin.n_vertices-1.
+    row_params, col_params : (n,), (m,) float64 design-lattice coordinate of each skin row and column
+    (the index itself unless the face was refined): the appearance maps' (v, u), see :mod:`facs_engine.uv`.
     """
 
     rest: np.ndarray
@@ -45,6 +47,8 @@ class FaceMesh:
     parts: tuple[Part, ...]
     skin: SkinTopology
     iris_colors: dict[str, tuple[float, float, float]]
+    row_params: np.ndarray | None = None
+    col_params: np.ndarray | None = None
 
     @property
     def n_skin(self) -> int:
@@ -108,4 +112,9 @@ def build_face_mesh(face: FaceRig) -> FaceMesh:
             tris.append(t + nv)
             nv += len(v)
             nt += len(t)
-    return FaceMesh(np.concatenate(verts), np.concatenate(tris).astype(np.int32), tuple(parts), topo, iris_colors)
+    lat = face.lattice
+    rp = np.asarray(lat.row_params if lat.row_params is not None else np.arange(n), dtype=np.float64)
+    cp = np.asarray(lat.col_params if lat.col_params is not None else np.arange(m), dtype=np.float64)
+    return FaceMesh(
+        np.concatenate(verts), np.concatenate(tris).astype(np.int32), tuple(parts), topo, iris_colors, rp, cp
+    )

@@ -43,6 +43,8 @@ Parametric coordinates. Every new row carries a float ``row_param`` in design-ro
 column a ``col_param`` in design-column space: the same 3/4-1/4 combination of its parents' params
 (these are the B-spline's Greville abscissae: a kept point has its integer design index, a level-1
 Chaikin point ``k + 1/4`` or ``k + 3/4``, a level-2 one ``k +- 1/8`` ..., all exact binary fractions).
+The refined face keeps them as ``Lattice.row_params`` / ``col_params``: they are the (v, u) texture
+coordinates of the appearance maps (:mod:`facs_engine.uv`), so a map follows refinement exactly.
 Step ranges, blocks, landmarks, creases and the jaw block are written against the design lattice and
 resolved through these params:
 
@@ -388,6 +390,14 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         return {"rows": list(map_range(rp, *b.rows)), "cols": list(map_range(cp, *b.cols))}
 
     creases = sorted({nearest_index(rp, c) for c in lat.creases})
+    # Design coordinates of the new rows/columns (the appearance maps' v, u), composed with any the
+    # input already had, so a refined face refined again still paints the same skin.
+    uv_params = {}
+    n0, m0 = half0.shape[:2]
+    for key, p, old, count in (("row_params", rp, lat.row_params, n0), ("col_params", cp, lat.col_params, m0)):
+        if old is not None or len(p) != count:
+            base = np.arange(count, dtype=np.float64) if old is None else np.asarray(old, dtype=np.float64)
+            uv_params[key] = [float(x) for x in np.interp(p, np.arange(count), base)]
     landmarks = {
         name: {"row": nearest_index(rp, p.row), "col": nearest_index(cp, p.col)} for name, p in face.landmarks.items()
     }
@@ -418,14 +428,15 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         if jaw is not None:
             d["jaw"] = jaw
         with _gc_paused():
-            d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases}
+            d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases, **uv_params}
             new = FaceRig.model_validate(d)
     else:
         from .models.common import Block
         from .models.face import Jaw, LatticePoint, Muscle
 
         lattice = Lattice.model_construct(
-            {"crown", "rows", "creases"}, crown=lat.crown, rows=lattice_rows(half), creases=creases
+            {"crown", "rows", "creases", *uv_params},
+            crown=lat.crown, rows=lattice_rows(half), creases=creases, **uv_params,
         )
         update: dict[str, Any] = {
             "lattice": lattice,

@@ -49,3 +49,8 @@ class ActionUnit(Strict):
     )
     rotations: Rotations = Field(default_factory=Rotations)
     translations: Translations = Field(default_factory=Translations)
+    wrinkles: dict[MuscleName, Annotated[float, Field(ge=0.0, le=1.0)]] = Field(
+        default_factory=dict,
+        description="wrinkle region (the face's appearance.wrinkles) -> weight at full intensity, 0..1; "
+        "AUs sharing a region add, clamped to 1",
+    )

@@ -7,6 +7,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, StringConstraints, field_validator, model_validator
 
+from .appearance import Appearance
 from .common import SCHEMA_VERSION, Block, Strict, Unit, Vec3
 
 #: Muscle and landmark names: lower_snake_case, no side suffix (.L/.R are added by mirroring).
@@ -27,6 +28,26 @@ class Lattice(Strict):
     crown: Vec3 = Field(description="the pole at the top of the head; every point of row 0 joins it")
     rows: list[list[Vec3]] = Field(min_length=2, description="layers from the crown down, m points each")
     creases: list[int] = Field(default_factory=list, description="rows that are creases (upper-lid edge)")
+    row_params: list[float] | None = Field(
+        None,
+        description="design-row coordinate of each row (v of the appearance maps), written by refinement; "
+        "absent: the row index",
+    )
+    col_params: list[float] | None = Field(
+        None, description="design-column coordinate of each column (u), written by refinement; absent: the index"
+    )
+
+    @model_validator(mode="after")
+    def _params(self) -> "Lattice":
+        sizes = (("row_params", self.row_params, len(self.rows)), ("col_params", self.col_params, len(self.rows[0])))
+        for what, params, count in sizes:
+            if params is None:
+                continue
+            if len(params) != count:
+                raise ValueError(f"{what} has {len(params)} values; the lattice has {count}")
+            if any(b <= a for a, b in zip(params, params[1:])):
+                raise ValueError(f"{what} must increase")
+        return self
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -188,4 +209,7 @@ class FaceRig(Strict):
     )
     subdivision: list[SubdivisionStep] = Field(
         default_factory=list, description="local refinements applied at load; indices stay in design-lattice terms"
+    )
+    appearance: Appearance | None = Field(
+        None, description="colour layers and wrinkle regions over the lattice's (u, v) = (design col, design row)"
     )
