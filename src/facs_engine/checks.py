@@ -56,6 +56,11 @@ def face_findings(face: FaceRig, actuator_kinds: dict | None = None) -> Iterator
     for name, blocks in face.skin_materials.items():
         for k, b in enumerate(blocks):
             yield from block(("skin_materials", name, k), b)
+    if face.appearance is not None:
+        from .models.appearance import appearance_findings
+
+        u_max = lat.col_params[-1] if lat.col_params else m - 1
+        yield from appearance_findings(face.appearance, u_max, lat.row_params[-1] if lat.row_params else n - 1)
     for name, mu in face.muscles.items():
         yield from block(("muscles", name, "block"), mu.block)
         if actuator_kinds is not None:

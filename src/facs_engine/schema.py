@@ -6,12 +6,16 @@ import json
 from pathlib import Path
 
 from .library import KIND_KEYS
+from .models.lighting import Lighting
+
+#: Schemas of data files the library does not load (presets read by their own loaders).
+OTHER_SCHEMAS = {"lighting": Lighting}
 
 
 def schemas() -> dict[str, str]:
     """File name -> JSON text of each data-file schema."""
     out = {}
-    for kind, model in KIND_KEYS.items():
+    for kind, model in {**KIND_KEYS, **OTHER_SCHEMAS}.items():
         schema = model.model_json_schema()
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
         schema["$id"] = f"https://facs-engine.invalid/schema/{kind}.schema.json"

@@ -182,7 +182,8 @@ def face_yaml(face: FaceRig, header: list[str] | tuple[str, ...] = ()) -> str:
     d = {k: d[k] for k in order if k in d} | {k: v for k, v in d.items() if k not in order}
     if "lattice" in d:
         lat = d["lattice"]
-        d["lattice"] = {k: lat[k] for k in ("crown", "creases", "rows") if k in lat}
+        # row_params / col_params: the design coordinates (texture u, v) the refined rows keep
+        d["lattice"] = {k: lat[k] for k in ("crown", "creases", "row_params", "col_params", "rows") if k in lat}
     lines = [f"# {h}" for h in header]
     _emit(d, 0, lines)
     return "\n".join(lines) + "\n"

@@ -210,3 +210,30 @@ class Appearance(Strict):
     base_color: Color = Field((0.86, 0.66, 0.56), description="skin colour under every layer (sRGB)")
     layers: dict[RegionName, ColorLayer] = Field(default_factory=dict, description="paint layers, bottom first")
     wrinkles: dict[RegionName, WrinkleRegion] = Field(default_factory=dict)
+
+
+def _shape_points(shape) -> list[tuple[tuple, tuple[float, float]]]:
+    """(location inside the shape, (u, v)) of every coordinate a shape or pattern is written with."""
+    if hasattr(shape, "points"):
+        return [(("points", k), p) for k, p in enumerate(shape.points)]
+    if hasattr(shape, "center"):
+        return [(("center",), shape.center)]
+    if hasattr(shape, "origin"):
+        return [(("origin",), shape.origin)]
+    return []
+
+
+def appearance_findings(app: Appearance, u_max: float, v_max: float):
+    """Yield (location, message) for coordinates outside the lattice's (u, v) plane:
+    |u| <= u_max (the back midline), -1 <= v <= v_max (the crown pole to the last row)."""
+    items = [(("layers", n, "shape"), layer.shape) for n, layer in app.layers.items()]
+    for n, region in app.wrinkles.items():
+        items.append((("wrinkles", n, "pattern"), region.pattern))
+        if region.area is not None:
+            items.append((("wrinkles", n, "area"), region.area))
+    for loc, shape in items:
+        for sub, (u, v) in _shape_points(shape):
+            if abs(u) > u_max + 1e-9 or not -1.0 <= v <= v_max + 1e-9:
+                yield ("appearance", *loc, *sub), (
+                    f"({u:g}, {v:g}) is outside the lattice's (u, v) plane: |u| <= {u_max:g}, -1 <= v <= {v_max:g}"
+                )
