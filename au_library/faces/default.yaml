@@ -405,16 +405,16 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       opacity: 0.9
   wrinkles:
     forehead_lines_medial:   # AU1: horizontal lines over the middle of the forehead
-      pattern: {kind: lines, origin: [0, 6.7], spacing: 0.75, width: 0.09, bend: -0.006}
+      pattern: {kind: lines, origin: [0, 7.3], spacing: 0.7, width: 0.09, bend: -0.006}
       area:
         kind: outline
-        points: [[0, 5.1], [5.0, 5.2], [7.5, 6.8], [5.5, 8.6], [0, 8.5]]
+        points: [[0, 5.8], [5.0, 5.9], [7.5, 7.2], [5.5, 8.7], [0, 8.6]]
         softness: 1.2
       depth: 0.05
       darken: 0.3
     forehead_lines_lateral:   # AU2: the same lines over the outer forehead
-      pattern: {kind: lines, origin: [0, 6.7], spacing: 0.75, width: 0.09, bend: -0.006}
-      area: {kind: blob, center: [10, 6.9], sigma: [2.6, 1.1]}
+      pattern: {kind: lines, origin: [0, 7.3], spacing: 0.7, width: 0.09, bend: -0.006}
+      area: {kind: blob, center: [10, 7.1], sigma: [2.4, 0.9]}
       depth: 0.05
       darken: 0.3
     glabella_furrows:   # AU4: vertical furrows between the brows
@@ -426,13 +426,13 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       pattern: {kind: bulge, center: [3.5, 8.8], sigma: [1.6, 0.7], angle_deg: -15}
       depth: 0.12
     nose_bridge_lines:   # AU9: horizontal wrinkles across the root of the nose
-      pattern: {kind: lines, origin: [0, 18.0], angle_deg: 8, spacing: 1.2, width: 0.22}
+      pattern: {kind: lines, origin: [0, 18.0], angle_deg: 8, spacing: 1.6, width: 0.2}
       area:
         kind: outline
         points: [[0, 15.0], [3.0, 15.5], [3.4, 21.5], [0, 21.8]]
         softness: 1.0
-      depth: 0.05
-      darken: 0.35
+      depth: 0.035
+      darken: 0.25
     nose_side_lines:   # AU9: oblique wrinkles down the side of the nose
       pattern: {kind: lines, origin: [4, 22.0], angle_deg: 65, spacing: 0.55, width: 0.1}
       area: {kind: blob, center: [3.5, 23.5], sigma: [0.9, 1.4]}
@@ -456,22 +456,22 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
     nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner
       pattern:
         kind: fold
-        points: [[4.4, 29.0], [5.6, 32.4], [7.4, 35.0], [8.5, 40.0], [8.9, 44.0]]
-        width: [0.18, 0.26, 0.3, 0.28, 0.18]
-        strength: [0.6, 1.0, 1.0, 0.8, 0.25]
-        bulge: 0.8
+        points: [[4.4, 29.0], [5.6, 32.4], [7.6, 35.0], [8.2, 38.0]]
+        width: [0.35, 0.6, 0.65, 0.4]
+        strength: [0.6, 1.0, 0.9, 0.15]
+        bulge: 0.7
         bulge_side: left
-        bulge_width: 0.8
-      depth: 0.12
-      darken: 0.3
+        bulge_width: 1.0
+      depth: 0.18
+      darken: 0.35
     chin_dimpling:   # AU17: 'orange peel' pits on the chin boss
-      pattern: {kind: pits, spacing: 0.45, size: 0.09, seed: 17}
+      pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}
       area:
         kind: outline
         points: [[0, 44.4], [2.4, 44.6], [3.4, 45.6], [2.6, 46.7], [0, 46.9]]
         softness: 0.8
-      depth: 0.04
-      darken: 0.2
+      depth: 0.05
+      darken: 0.1
     mentolabial_furrow:   # AU17: the furrow under the lower lip deepens
       pattern:
         kind: fold
@@ -481,6 +481,6 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.08
       darken: 0.25
     dimple:   # AU14: the dimple beside the tightened mouth corner
-      pattern: {kind: dimple, center: [8.6, 38.0], sigma: [0.45, 1.8]}
-      depth: 0.1
-      darken: 0.3
+      pattern: {kind: dimple, center: [9.2, 38.0], sigma: [0.6, 2.5]}
+      depth: 0.2
+      darken: 0.35

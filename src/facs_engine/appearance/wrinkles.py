@@ -106,6 +106,7 @@ def _pits(p: Pits, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray
     """Pits on a jittered grid anchored at (0, 0): each grid cell's jitter comes from its own
     integer coordinates and the seed, so the pattern does not depend on the tile or resolution."""
     s = p.spacing
+    v = v / p.aspect  # pits and grid stretched by aspect along v
     gi, gj = np.floor(u / s).astype(np.int64), np.floor(v / s).astype(np.int64)
     g = np.zeros_like(u)
     for di in (-1, 0, 1):

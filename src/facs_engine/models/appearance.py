@@ -177,6 +177,7 @@ class Pits(Strict):
     spacing: Cells
     size: Cells = Field(description="pit radius (gaussian sigma), cells")
     jitter: float = Field(0.35, ge=0, le=0.5, description="random offset of each pit, x spacing")
+    aspect: float = Field(1.0, gt=0, description="v extent / u extent of the pits and their grid (cells are not square in cm)")
     seed: int = 0
 
 
