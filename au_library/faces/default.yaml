@@ -463,7 +463,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
         bulge_side: left
         bulge_width: 1.0
       depth: 0.18
-      darken: 0.35
+      darken: 0.45
     chin_dimpling:   # AU17: 'orange peel' pits on the chin boss
       pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}
       area:
@@ -481,6 +481,6 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.08
       darken: 0.25
     dimple:   # AU14: the dimple beside the tightened mouth corner
-      pattern: {kind: dimple, center: [9.2, 38.0], sigma: [0.6, 2.5]}
-      depth: 0.2
-      darken: 0.35
+      pattern: {kind: dimple, center: [9.2, 38.0], sigma: [0.7, 3.0]}
+      depth: 0.3
+      darken: 0.45

@@ -129,7 +129,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "        bulge_side: left",
         "        bulge_width: 1.0",
         "      depth: 0.18",
-        "      darken: 0.35",
+        "      darken: 0.45",
         "    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss",
         "      pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}",   # rows ~2x taller than cols here
         "      area:",
@@ -148,7 +148,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.08",
         "      darken: 0.25",
         "    dimple:   # AU14: the dimple beside the tightened mouth corner",
-        f"      pattern: {{kind: dimple, center: [{mc + 2.2}, {v('mouth_back')}], sigma: [0.6, 2.5]}}",
-        "      depth: 0.2",
-        "      darken: 0.35",
+        f"      pattern: {{kind: dimple, center: [{mc + 2.2}, {v('mouth_back')}], sigma: [0.7, 3.0]}}",
+        "      depth: 0.3",
+        "      darken: 0.45",
     ]
