@@ -91,7 +91,7 @@ def test_list_and_backends(tiny_library_dir, capsys):
 def test_schema_command(tmp_path, capsys):
     assert main(["schema", "--out", str(tmp_path)]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "au.schema.json", "expression.schema.json", "face.schema.json", "timeline.schema.json"
+        "au.schema.json", "expression.schema.json", "face.schema.json", "lighting.schema.json", "timeline.schema.json"
     ]
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..face_mesh import FaceMesh
+from ..models.appearance import Appearance
 from ..models.face import FaceRig
 from ..uv import UVDomain, uv_domain
 from .atlas import WrinkleAtlas, pack_atlas
@@ -43,8 +44,6 @@ def bake_appearance(
 ) -> BakedAppearance:
     """Bake a face's colour map and wrinkle channels (a face without ``appearance`` gets its base
     skin colour and no channels). ``mesh`` gives the parametric domain (the design lattice's extent)."""
-    from ..models.appearance import Appearance
-
     app = face.appearance or Appearance()
     domain = uv_domain(mesh)
     maps = bake_wrinkles(app, domain, wrinkle_pixels_per_cell)

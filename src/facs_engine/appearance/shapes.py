@@ -40,7 +40,7 @@ def curve(points, closed: bool, smooth: bool) -> np.ndarray:
     return np.vstack(out)
 
 
-def control_arclength(points, line: np.ndarray, smooth: bool, closed: bool = False) -> np.ndarray:
+def control_arclength(points, line: np.ndarray, smooth: bool) -> np.ndarray:
     """Arc-length parameter (0..1) along ``line`` of each control point (for per-point profiles)."""
     n = len(points)
     per = CURVE_SAMPLES if smooth and n >= 3 else 1
