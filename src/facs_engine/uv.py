@@ -1,18 +1,25 @@
-"""Texture coordinates of the skin: the lattice's own parametric (u, v) = (design col, design row).
+"""Texture coordinates of the skin: the lattice's parametric (column, row), the one definition for all.
 
-One definition for every consumer (the renderer's textures, OBJ ``vt``, glTF ``TEXCOORD_0``):
+Every skin vertex is a lattice point (row, col) of the designed half or of its mirror (see
+:mod:`facs_engine.lattice`); both halves share the point's coordinates, so a texture is painted once for
+the designed half and mirrored onto the other (no seam: the midline columns are shared). ::
 
-* parametric ``u`` is the design column, signed: 0 on the front midline, +col on the designed half
-  (the face's left), -col on the mirror; ``v`` the design row (0 below the crown, n-1 the neck).
-  The crown pole is (0, -1). Refinement keeps both (``Lattice.row_params`` / ``col_params``).
-* texture ``(s, t)`` in [0, 1]², OpenGL/OBJ convention (t = 0 at the image's bottom row):
-  ``s = (u + U) / 2U`` with U the design lattice's last column (the back midline), and
-  ``t = (R - v) / (R + 1)`` with R its last row, so the crown is at t = 1 and the neck at t = 0.
-  Images baked by :mod:`facs_engine.appearance` are stored top row first (row 0 = the crown, PNG
-  order): upload them flipped (``np.flipud``) to GL; glTF (origin top-left) uses ``1 - t``.
+    u = col / (m - 1)      0 at the front midline, 1 at the back midline
+    v = row / (n - 1)      0 at the top row (next to the crown), 1 at the bottom row
 
-The back midline is the one seam: it belongs to the designed half (u = +U) in :func:`skin_uv`;
-:func:`uv_layout` duplicates it (u = -U) for the mirror side's triangles that touch it.
+in *image* convention: (0, 0) is the top-left corner of the image, v grows downward, so pixel
+``image[y, x]`` of an H x W map covers the lattice near ``row = (y + 0.5) / H * (n - 1)``,
+``col = (x + 0.5) / W * (m - 1)``. glTF uses this convention as it is; OBJ (and Blender's UV editor)
+put (0, 0) at the bottom-left, so OBJ writers write ``vt u (1 - v)``; GL samplers take the image's first
+row at t = 0, so an image uploaded top row first is sampled at (u, v) as it is.
+
+``col`` and ``row`` are *design-lattice* coordinates: a refined face's mesh carries them
+(``FaceMesh.row_params`` / ``col_params``, from ``Lattice.row_params`` / ``col_params``), so a map made
+for the coarse face fits the refined one; explicit ``row_params`` / ``col_params`` override them.
+The crown pole gets (0.5, 0): the top row's edge.
+
+Left and right share the map; what differs between them (a one-sided AU's wrinkles) is told apart by
+:func:`skin_side`, the side of each vertex (the appearance maps' weights are per side).
 """
 
 from __future__ import annotations
@@ -21,91 +28,69 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .face_mesh import FaceMesh
+from .lattice import SkinTopology
+
+
+def _params(mesh, row_params, col_params) -> tuple[SkinTopology, np.ndarray, np.ndarray]:
+    topo: SkinTopology = getattr(mesh, "skin", mesh)
+    n, m = topo.n_rows, topo.n_cols
+    row_params = getattr(mesh, "row_params", None) if row_params is None else row_params
+    col_params = getattr(mesh, "col_params", None) if col_params is None else col_params
+    rp = np.arange(n, dtype=np.float64) if row_params is None else np.asarray(row_params, dtype=np.float64)
+    cp = np.arange(m, dtype=np.float64) if col_params is None else np.asarray(col_params, dtype=np.float64)
+    if rp.shape != (n,) or cp.shape != (m,):
+        raise ValueError(f"row/col params of shapes {rp.shape}, {cp.shape} do not fit a {n}x{m} lattice")
+    return topo, rp, cp
+
+
+def skin_uv(mesh, row_params: np.ndarray | None = None, col_params: np.ndarray | None = None) -> np.ndarray:
+    """(S, 2) float32 (u, v) of the skin vertices 0..S-1 of ``mesh`` (a FaceMesh or a SkinTopology).
+
+    ``row_params`` (n,) / ``col_params`` (m,): design-lattice coordinate of each lattice row / column;
+    default the mesh's own (a FaceMesh of a refined face), else their indices.
+    """
+    topo, rp, cp = _params(mesh, row_params, col_params)
+    u = (cp[topo.col] - cp[0]) / max(cp[-1] - cp[0], 1e-12)
+    v = (rp[np.maximum(topo.row, 0)] - rp[0]) / max(rp[-1] - rp[0], 1e-12)
+    crown = topo.row < 0
+    u[crown], v[crown] = 0.5, 0.0
+    return np.stack([u, v], axis=1).astype(np.float32)
+
+
+def skin_side(mesh) -> np.ndarray:
+    """(S,) float32 side of every skin vertex: +1 the designed half (.L), -1 the mirror (.R), 0 the
+    midlines and the crown. Interpolated across a triangle it blends the two sides' wrinkle weights,
+    so the midline takes half of each (as the muscles move it)."""
+    topo: SkinTopology = getattr(mesh, "skin", mesh)
+    return topo.side.astype(np.float32)
 
 
 @dataclass(frozen=True)
 class UVDomain:
-    """Extent of the parametric plane: u in [-u_max, u_max], v in [-1, v_max] (design cols, rows)."""
+    """The parametric plane the appearance maps cover: u (design col) in [0, u_max], v (design row)
+    in [0, v_max]; texture (s, t) = (u / u_max, v / v_max), the :func:`skin_uv` convention."""
 
     u_max: float
     v_max: float
 
-    @property
-    def v_min(self) -> float:
-        return -1.0
-
     def to_st(self, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Parametric (u, v) -> texture (s, t), see the module docs."""
-        s = (np.asarray(u, dtype=np.float64) + self.u_max) / (2.0 * self.u_max)
-        t = (self.v_max - np.asarray(v, dtype=np.float64)) / (self.v_max - self.v_min)
-        return s, t
+        """Design (u, v) -> texture (s, t); a mirror-side u (< 0) maps like |u| (the map is shared)."""
+        return np.abs(np.asarray(u, dtype=np.float64)) / self.u_max, np.asarray(v, dtype=np.float64) / self.v_max
 
 
-def uv_domain(mesh: FaceMesh) -> UVDomain:
-    """The parametric extent of a mesh's design lattice (kept by refinement)."""
-    rp, cp = _params(mesh)
-    return UVDomain(float(cp[-1]), float(rp[-1]))
+def uv_domain(mesh) -> UVDomain:
+    """The design lattice's extent (kept by refinement: its first and last rows and columns survive)."""
+    _, rp, cp = _params(mesh, None, None)
+    return UVDomain(float(cp[-1] - cp[0]), float(rp[-1] - rp[0]))
 
 
-def _params(mesh: FaceMesh) -> tuple[np.ndarray, np.ndarray]:
-    topo = mesh.skin
-    rp = mesh.row_params if mesh.row_params is not None else np.arange(topo.n_rows, dtype=np.float64)
-    cp = mesh.col_params if mesh.col_params is not None else np.arange(topo.n_cols, dtype=np.float64)
-    return rp, cp
-
-
-def skin_param_uv(mesh: FaceMesh) -> np.ndarray:
-    """(V_skin, 2) float64 parametric (u, v) of every skin vertex (u signed: < 0 on the mirror half)."""
-    topo = mesh.skin
-    rp, cp = _params(mesh)
-    uv = np.empty((topo.n_vertices, 2), dtype=np.float64)
+def skin_param_uv(mesh) -> np.ndarray:
+    """(S, 2) float64 design (col, row) of every skin vertex, u signed (< 0 on the mirror half), the
+    crown at (0, -1): the coordinates the face file's appearance section is written in."""
+    topo, rp, cp = _params(mesh, None, None)
+    out = np.empty((topo.n_vertices, 2), dtype=np.float64)
     body = topo.row >= 0
-    uv[body, 0] = cp[topo.col[body]] * np.where(topo.side[body] < 0, -1.0, 1.0)
-    uv[body, 1] = rp[topo.row[body]]
-    uv[topo.crown] = (0.0, -1.0)
-    return uv
-
-
-def skin_uv(mesh: FaceMesh) -> np.ndarray:
-    """(V_skin, 2) float32 texture coordinates (s, t) of every skin vertex (see the module docs)."""
-    uv = skin_param_uv(mesh)
-    s, t = uv_domain(mesh).to_st(uv[:, 0], uv[:, 1])
-    return np.stack([s, t], axis=1).astype(np.float32)
-
-
-@dataclass(frozen=True)
-class UVLayout:
-    """Skin texture coordinates with the back-midline seam split.
-
-    uv : (V_skin + S, 2) float32 (s, t); the first V_skin rows are :func:`skin_uv`, then one row per
-    duplicated back-midline vertex (u = -U). vertex : (V_skin + S,) int32 the skin vertex of each row.
-    triangles : (T_skin, 3) int32 skin triangles indexing ``uv`` (OBJ ``vt`` indices; for GL, draw
-    ``positions[vertex]`` with these triangles).
-    """
-
-    uv: np.ndarray
-    vertex: np.ndarray
-    triangles: np.ndarray
-
-
-def uv_layout(mesh: FaceMesh) -> UVLayout:
-    """Texture coordinates without a seam smear: mirror-side triangles touching the back midline
-    use a copy of its vertices at u = -U (otherwise they would stretch over the whole texture)."""
-    topo = mesh.skin
-    V = topo.n_vertices
-    s, e = mesh.part("skin").triangles
-    tris = mesh.triangles[s:e].astype(np.int32).copy()
-    back = (topo.col == topo.n_cols - 1) & (topo.row >= 0)
-    mirror_side = (topo.side[tris] < 0).any(axis=1)
-    fix = mirror_side[:, None] & back[tris]
-    dup = np.unique(tris[fix])
-    remap = np.full(V, -1, dtype=np.int32)
-    remap[dup] = V + np.arange(len(dup), dtype=np.int32)
-    tris[fix] = remap[tris[fix]]
-    base = skin_uv(mesh)
-    extra = base[dup].copy()
-    extra[:, 0] = 0.0  # s of u = -U
-    return UVLayout(
-        np.concatenate([base, extra]), np.concatenate([np.arange(V, dtype=np.int32), dup.astype(np.int32)]), tris
-    )
+    out[body, 0] = cp[topo.col[body]] * np.where(topo.side[body] < 0, -1.0, 1.0)
+    out[body, 1] = rp[topo.row[body]]
+    out[topo.crown] = (0.0, -1.0)
+    return out

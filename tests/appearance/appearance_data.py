@@ -47,7 +47,7 @@ APPEARANCE = {
             "depth": 0.03,
         },
         "dimple": {"pattern": {"kind": "dimple", "center": [2.8, 5.4], "sigma": [0.15, 0.3]}, "depth": 0.05},
-        "left_only": {"pattern": {"kind": "bulge", "center": [1.0, 3.0], "sigma": [0.2, 0.2]}, "depth": 0.05, "mirror": False},
+        "bump": {"pattern": {"kind": "bulge", "center": [1.0, 3.0], "sigma": [0.2, 0.2]}, "depth": 0.05},
     },
 }
 

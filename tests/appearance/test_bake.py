@@ -20,7 +20,7 @@ def test_baking_is_deterministic(app_face, app_mesh):
     b = bake_appearance(app_face, app_mesh, 8, 12)
     assert np.array_equal(a.color, b.color)
     assert np.array_equal(a.atlas.texels, b.atlas.texels)
-    assert a.atlas.channels == b.atlas.channels == channel_names(app_face.appearance)
+    assert a.atlas.regions == b.atlas.regions == tuple(app_face.appearance.wrinkles)
 
 
 def test_colour_map_paints_its_layers_and_leaves_the_base(app_face, app_mesh):
@@ -30,15 +30,13 @@ def test_colour_map_paints_its_layers_and_leaves_the_base(app_face, app_mesh):
     assert img.shape == (grid.height, grid.width, 4) and img.dtype == np.uint8
     u, v = grid.uv()
     base = np.round(np.array(app_face.appearance.base_color) * 255)
-    far = (np.abs(u) > 4.5) | (v < 0)
+    far = (u > 4.5) | (v < 0.5)
     assert np.abs(img[far][:, :3].astype(int) - base).max() <= 1
-    # Inside the lips (both halves: the outline is closed through its mirror) the colour is the lips'.
-    for uu in (0.0, 0.8, -0.8):
+    # Inside the lips the colour is the lips' (the outline is closed through its mirror: no edge at u = 0).
+    for uu in (0.0, 0.8):
         s, t = domain.to_st(np.array([uu]), np.array([5.3]))
         rgb = sample_bilinear(img, np.stack([s, t], 1))[0, :3]
         assert np.abs(rgb - np.array([0.7, 0.3, 0.3]) * 255).max() < 6, (uu, rgb)
-    # Symmetric layers make a symmetric map (u -> -u is a flip of the image's columns).
-    assert np.abs(img.astype(int) - img[:, ::-1].astype(int)).max() <= 1
 
 
 def test_fade_tapers_the_lip_corners(app_face, app_mesh):
@@ -50,38 +48,34 @@ def test_fade_tapers_the_lip_corners(app_face, app_mesh):
     assert np.abs(corner - base).sum() < 0.8 * np.abs(centre - base).sum()
 
 
-def test_each_wrinkle_channel_changes_its_region_and_nowhere_else(app_face, app_mesh):
+def test_each_wrinkle_region_changes_its_region_and_nowhere_else(app_face, app_mesh):
     maps = bake_wrinkles(app_face.appearance, uv_domain(app_mesh), 16)
     grid = maps.grid
     u, v = grid.uv()
-    W = len(maps.tiles)
-    assert maps.channels == channel_names(app_face.appearance) and W == 12
-    for k, name in enumerate(maps.channels):
-        region_name, side = name.rsplit(".", 1)
-        w = np.zeros(W)
-        w[k] = 1.0
-        comp = maps.compose(w)
+    R = len(maps.tiles)
+    assert maps.regions == tuple(app_face.appearance.wrinkles) and maps.channels == channel_names(app_face.appearance)
+    for k, name in enumerate(maps.regions):
+        w = np.zeros(2 * R)
+        w[2 * k] = 1.0  # the left side's weight only
+        comp = maps.compose(w, "L")
         changed = np.abs(comp).max(axis=-1) > 0
-        u0, u1, v0, v1 = region_bounds(app_face.appearance.wrinkles[region_name])
-        inside = (u >= u0 - grid.cell[0]) & (u <= u1 + grid.cell[0]) & (v >= v0 - grid.cell[1]) & (v <= v1 + grid.cell[1])
+        u0, u1, v0, v1 = region_bounds(app_face.appearance.wrinkles[name])
+        du, dv = grid.cell
+        inside = (u >= u0 - du) & (u <= u1 + du) & (v >= v0 - dv) & (v <= v1 + dv)
+        assert changed.sum() > 20, name
         assert not (changed & ~inside).any(), name
-        # a channel covers its own half (the midline blend reaches 0.25 cells over)
-        wrong_side = (u < -0.3) if side == "L" else (u > 0.3)
-        assert not (changed & wrong_side).any(), name
-        if region_name != "left_only" or side == "L":
-            assert changed.sum() > 20, name
-            assert comp[..., 3].min() < -1e-3 or comp[..., 3].max() > 1e-3, name
-        else:
-            assert not changed.any()
-    # Both halves of a region add up to the whole region (nothing lost at the midline).
-    both = maps.compose(np.array([1.0 if c.startswith("forehead.") else 0.0 for c in maps.channels]))
-    mid = np.abs(u) < 0.1
-    assert (both[..., 3][mid] < -1e-3).any()
+        assert np.abs(comp[..., 3]).max() > 1e-3, name
+        # the right side of the face does not show a left-only weight
+        assert not maps.compose(w, "R").any(), name
+    # weights add: two regions at once are the sum of each
+    w1, w2 = np.zeros(2 * R), np.zeros(2 * R)
+    w1[0], w2[4] = 0.5, 1.0
+    assert np.allclose(maps.compose(w1 + w2)[..., 3], maps.compose(w1)[..., 3] + maps.compose(w2)[..., 3])
 
 
 def test_gradient_channels_are_the_height_s_derivatives(app_face, app_mesh):
     maps = bake_wrinkles(app_face.appearance, uv_domain(app_mesh), 32)
-    tile = maps.tiles[maps.channels.index("dimple.L")]
+    tile = maps.tiles[maps.regions.index("dimple")]
     h = tile.texels[..., 3].astype(np.float64)
     ds, dt = 1 / maps.grid.width, 1 / maps.grid.height
     y, x = np.unravel_index(np.argmin(h), h.shape)
@@ -89,8 +83,8 @@ def test_gradient_channels_are_the_height_s_derivatives(app_face, app_mesh):
     x1 = x + 3
     predicted = h[y, x1] + tile.texels[y, x1, 0] * ds
     assert abs(h[y, x1 + 1] - predicted) < 0.25 * abs(h[y, x1 + 1] - h[y, x1]) + 1e-7
-    y1 = y + 3  # one row down the image is one texel of t lower
-    assert abs(h[y1 + 1, x] - (h[y1, x] - tile.texels[y1, x, 1] * dt)) < 0.25 * abs(h[y1 + 1, x] - h[y1, x]) + 1e-7
+    y1 = y + 3  # one row down the image is one texel of t further (image convention)
+    assert abs(h[y1 + 1, x] - (h[y1, x] + tile.texels[y1, x, 1] * dt)) < 0.25 * abs(h[y1 + 1, x] - h[y1, x]) + 1e-7
 
 
 def test_atlas_holds_every_tile_at_its_rects(app_face, app_mesh):
@@ -103,7 +97,7 @@ def test_atlas_holds_every_tile_at_its_rects(app_face, app_mesh):
             continue
         a0, b0, a1, b1 = atlas.atlas_rect[k]
         x0, x1 = int(round(a0 * W)), int(round(a1 * W))
-        y0, y1 = int(round((1 - b1) * H)), int(round((1 - b0) * H))
+        y0, y1 = int(round(b0 * H)), int(round(b1 * H))
         assert np.array_equal(atlas.texels[y0:y1, x0:x1], tile.texels)
         s0, t0, s1, t1 = atlas.skin_rect[k]
         assert 0 <= s0 < s1 <= 1 and 0 <= t0 < t1 <= 1

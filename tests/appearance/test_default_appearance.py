@@ -35,7 +35,6 @@ def test_lips_and_brows_are_painted(baked):
     assert brow.sum() < 0.6 * skin.sum()  # hair-dark
     philtrum, bow_peak = colour_at(b, 0.0, 33.2), colour_at(b, 1.3, 33.2)
     assert np.abs(philtrum - skin).sum() < np.abs(bow_peak - skin).sum()  # the cupid's bow dips at the midline
-    assert np.abs(b.color.astype(int) - b.color[:, ::-1].astype(int)).max() <= 1  # symmetric
 
 
 def test_neutral_has_no_wrinkles_and_each_au_shows_its_own(baked):
@@ -51,9 +50,8 @@ def test_neutral_has_no_wrinkles_and_each_au_shows_its_own(baked):
         assert changed.sum() > 200, n
         rows = v[changed]
         assert v0 <= np.median(rows) <= v1, (n, np.median(rows))
-        # one-sided: L-only touches only u > -0.3
-        left = b.wrinkles.compose(driver.weights({f"L{n}": 1.0}))
-        assert not (np.abs(left[..., 3]) > 1e-6)[u < -0.3].any(), n
+        # one-sided: an L-only AU leaves the right side of the face smooth
+        assert not b.wrinkles.compose(driver.weights({f"L{n}": 1.0}), "R").any(), n
 
 
 def test_previews_show_the_wrinkles(baked):

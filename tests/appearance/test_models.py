@@ -41,7 +41,7 @@ def test_bad_regions_are_reported_at_their_line():
     assert "bad.yaml:4:" in text and "layers.lips.color.2" in text  # colour channel > 1
     assert "bad.yaml:5:" in text and "points" in text  # an outline needs three points
     assert "bad.yaml:8:" in text and "one per point (3)" in text
-    assert "bad.yaml:9:" in text and "increasing |u|" in text
+    assert "bad.yaml:9:" in text and "increasing u" in text
     assert "bad.yaml:12:" in text or "bad.yaml:11:" in text
     assert "needs an area" in text
     assert "inner < outer" in text
@@ -53,7 +53,7 @@ def test_coordinates_outside_the_lattice_are_face_findings():
     d["appearance"]["wrinkles"]["dimple"]["pattern"]["center"] = [9.0, 5.0]  # m = 7: |u| <= 6
     found = dict(face_findings(FaceRig.model_validate(d)))
     assert ("appearance", "wrinkles", "dimple", "pattern", "center") in found
-    assert "outside the lattice's (u, v) plane" in found[("appearance", "wrinkles", "dimple", "pattern", "center")]
+    assert "outside the designed half's (u, v) plane" in found[("appearance", "wrinkles", "dimple", "pattern", "center")]
     assert not [loc for loc, _ in face_findings(FaceRig.model_validate(appearance_face_dict())) if loc[0] == "appearance"]
 
 

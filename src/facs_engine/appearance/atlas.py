@@ -13,16 +13,17 @@ from .wrinkles import WrinkleMaps
 class WrinkleAtlas:
     """What the shader samples (see docs/appearance.md and wrinkle.glsl).
 
-    texels : (H, W, 4) float32 atlas, image order (row 0 at the top; upload flipped, as the colour map)
-    skin_rect : (C, 4) float32 each channel's tile in skin texture coordinates (s0, t0, s1, t1)
-    atlas_rect : (C, 4) float32 the same tile in atlas texture coordinates (s0, t0, s1, t1), GL convention
-    channels : (C,) channel names, the order of the weight vector; an empty channel has zero rects
+    texels : (H, W, 4) float32 atlas, image order (row 0 first: upload as is, sampled at (s, t))
+    skin_rect : (R, 4) float32 each region's tile in skin texture coordinates (s0, t0, s1, t1)
+    atlas_rect : (R, 4) float32 the same tile in atlas texture coordinates (s0, t0, s1, t1)
+    regions : (R,) region names; weight-vector entries 2k and 2k + 1 are region k's .L and .R weights;
+    an empty region has zero rects (both in the image convention of :func:`facs_engine.uv.skin_uv`)
     """
 
     texels: np.ndarray
     skin_rect: np.ndarray
     atlas_rect: np.ndarray
-    channels: tuple[str, ...]
+    regions: tuple[str, ...]
 
 
 def pack_atlas(maps: WrinkleMaps, width: int = 1024, gap: int = 2) -> WrinkleAtlas:
@@ -55,6 +56,6 @@ def pack_atlas(maps: WrinkleMaps, width: int = 1024, gap: int = 2) -> WrinkleAtl
         h, w = t.texels.shape[:2]
         atlas[ay : ay + h, ax : ax + w] = t.texels
         y0, y1, x0, x1 = t.box
-        skin_rect[k] = (x0 / grid.width, 1 - y1 / grid.height, x1 / grid.width, 1 - y0 / grid.height)
-        atlas_rect[k] = (ax / width, 1 - (ay + h) / height, (ax + w) / width, 1 - ay / height)
-    return WrinkleAtlas(atlas, skin_rect, atlas_rect, maps.channels)
+        skin_rect[k] = (x0 / grid.width, y0 / grid.height, x1 / grid.width, y1 / grid.height)
+        atlas_rect[k] = (ax / width, ay / height, (ax + w) / width, (ay + h) / height)
+    return WrinkleAtlas(atlas, skin_rect, atlas_rect, maps.regions)

@@ -9,7 +9,7 @@ from ..uv import UVDomain
 from .grid import TextureGrid
 from .shapes import bounds, coverage
 
-#: Default texels per design cell of the colour map (the default face: 1056 x 880).
+#: Default texels per design cell of the colour map (the default face: 528 x 864).
 COLOR_PIXELS_PER_CELL = 16
 
 
@@ -24,18 +24,19 @@ def linear_to_srgb(c):
 
 
 def layer_alpha(layer: ColorLayer, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """(h, w) opacity of one layer at texel centres: coverage x opacity x fade(|u|)."""
+    """(h, w) opacity of one layer at texel centres: coverage x opacity x fade(u)."""
     a = coverage(layer.shape, u, v) * layer.opacity
     if layer.fade:
         f = np.asarray(layer.fade, dtype=np.float64)
-        a = a * np.interp(np.abs(u), f[:, 0], f[:, 1])
+        a = a * np.interp(u, f[:, 0], f[:, 1])
     return a
 
 
 def bake_color_map(
     appearance: Appearance, domain: UVDomain, pixels_per_cell: float = COLOR_PIXELS_PER_CELL
 ) -> np.ndarray:
-    """(H, W, 4) uint8 sRGB texture, top row first (see :class:`TextureGrid`); alpha 255.
+    """(H, W, 4) uint8 sRGB texture of the designed half (shared by both), top row first (see
+    :class:`TextureGrid`); alpha 255.
 
     Layers are composited bottom first in linear light over ``base_color``: ``normal`` mixes toward
     the layer's colour by its alpha, ``multiply`` multiplies by mix(1, colour, alpha). Each layer

@@ -22,9 +22,9 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 def unwrap_preview(baked: BakedAppearance, weights: np.ndarray, box: tuple[float, float, float, float] | None = None,
                    relief: float = 40.0) -> np.ndarray:
-    """(h, w, 3) uint8: colour x (1 - darkening) x a light from the upper left on the wrinkle relief,
-    over the parametric rectangle ``box`` = (u0, u1, v0, v1) (default: the whole plane), at the
-    wrinkle grid's resolution. ``relief`` exaggerates the slopes (texture units are not cm)."""
+    """(h, w, 3) uint8: colour x (1 - darkening) x a light from the upper left on the wrinkle relief
+    (the .L weights), over the parametric rectangle ``box`` = (u0, u1, v0, v1) (default: the whole
+    designed half), at the wrinkle grid's resolution. ``relief`` exaggerates the slopes."""
     grid = baked.wrinkles.grid
     comp = baked.wrinkles.compose(weights)
     y0, y1, x0, x1 = grid.box(*box) if box else (0, grid.height, 0, grid.width)
@@ -58,7 +58,6 @@ def front_preview(baked: BakedAppearance, half: np.ndarray, weights: np.ndarray,
     vs = np.linspace(rows[0], rows[1], int((rows[1] - rows[0]) * per_cell))
     us = np.linspace(0.0, cols, int(cols * per_cell))
     P = bspline_surface(ext, vs, us, rp, cpe)  # (S, T, 3)
-    comp = baked.wrinkles.compose(weights)
     img = np.empty((size, size, 3))
     img[:] = srgb_to_linear(background)
     zbuf = np.full((size, size), -np.inf)
@@ -67,6 +66,7 @@ def front_preview(baked: BakedAppearance, half: np.ndarray, weights: np.ndarray,
     light = _unit(np.array([0.0, 0.45, 1.0]))
     for sign in (1.0, -1.0):
         Q = P * np.array([sign, 1.0, 1.0])
+        comp = baked.wrinkles.compose(weights, "L" if sign > 0 else "R")
         uu, vv = np.meshgrid(us * sign, vs)
         s, t = baked.domain.to_st(uu, vv)
         st = np.stack([s.ravel(), t.ravel()], 1)

@@ -65,12 +65,14 @@ def densify(line: np.ndarray, step: float = DENSE_STEP) -> np.ndarray:
 
 def polyline_distance(
     pts: np.ndarray, line: np.ndarray, max_distance: float = np.inf
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Distance of points (N, 2) to a polyline (K, 2), to within ``DENSE_STEP / 2``; points farther
     than ``max_distance`` get distance inf (parameter and side then undefined) and cost little.
 
-    Returns (N,) distance, (N,) arc-length parameter 0..1 of the nearest point, and (N,) side sign:
-    +1 right of the curve's direction as seen in the front view (u to the right, v down), -1 left.
+    Returns (N,) distance, (N,) arc-length parameter 0..1 of the nearest point, and (N,) signed offset
+    across the curve at the nearest point (along its normal; > 0 right of the curve's direction as seen
+    in the front view, u to the right and v down), continuous past the curve's ends where a side sign
+    would jump; and (N,) how far past an end the point lies, along the end's tangent (0 beside the curve).
     The polyline is resampled densely and searched with a k-d tree: O(N log K), not O(N K).
     """
     from scipy.spatial import cKDTree
@@ -79,10 +81,13 @@ def polyline_distance(
     cum = _cumlen(dense)
     d, k = cKDTree(dense).query(pts, distance_upper_bound=max_distance)
     k = np.minimum(k, len(dense) - 1)
-    tangent = np.gradient(dense, axis=0)[k]
+    tangent = np.gradient(dense, axis=0)
+    tangent = (tangent / np.maximum(np.linalg.norm(tangent, axis=1, keepdims=True), 1e-12))[k]
     rel = pts - dense[k]
-    cross = tangent[:, 0] * rel[:, 1] - tangent[:, 1] * rel[:, 0]
-    return d, cum[k] / max(cum[-1], 1e-12), np.where(cross >= 0, 1.0, -1.0)
+    across = tangent[:, 0] * rel[:, 1] - tangent[:, 1] * rel[:, 0]
+    ahead = (rel * tangent).sum(axis=1)
+    past = np.where(k == 0, np.maximum(0.0, -ahead), np.where(k == len(dense) - 1, np.maximum(0.0, ahead), 0.0))
+    return d, cum[k] / max(cum[-1], 1e-12), across, past
 
 
 def inside_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -110,14 +115,13 @@ def _profile_at(values, knots: np.ndarray, t: np.ndarray) -> np.ndarray:
     return np.interp(t, knots, v)
 
 
-def outline_polygon(shape: Outline) -> tuple[np.ndarray, bool]:
-    """The outline's closed polyline and whether it is evaluated at |u| (a mirrored copy)."""
+def outline_polygon(shape: Outline) -> np.ndarray:
+    """The outline's closed polyline; one that starts and ends on u = 0 is closed through its mirror
+    image, so it has no edge on the midline."""
     P = np.asarray(shape.points, dtype=np.float64)
-    joined = shape.mirror and abs(P[0, 0]) < 1e-9 and abs(P[-1, 0]) < 1e-9
-    if joined:  # close through the mirror image: one symmetric shape, no edge on the midline
-        back = P[-2:0:-1] * np.array([-1.0, 1.0])
-        P = np.vstack([P, back])
-    return curve(P, closed=True, smooth=shape.smooth), shape.mirror and not joined
+    if abs(P[0, 0]) < 1e-9 and abs(P[-1, 0]) < 1e-9:
+        P = np.vstack([P, P[-2:0:-1] * np.array([-1.0, 1.0])])
+    return curve(P, closed=True, smooth=shape.smooth)
 
 
 def coverage(shape, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -125,15 +129,15 @@ def coverage(shape, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     u = np.asarray(u, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
     if isinstance(shape, Outline):
-        poly, at_abs = outline_polygon(shape)
-        pts = np.stack([np.abs(u) if at_abs else u, v], -1).reshape(-1, 2)
-        d, _, _ = polyline_distance(pts, poly, shape.softness)
+        poly = outline_polygon(shape)
+        pts = np.stack([u, v], -1).reshape(-1, 2)
+        d = polyline_distance(pts, poly, shape.softness)[0]
         sd = np.where(inside_polygon(pts, poly), d, -d)
         return smoothstep(-shape.softness / 2, shape.softness / 2, sd).reshape(u.shape)
     if isinstance(shape, Band):
         line = curve(shape.points, closed=False, smooth=shape.smooth)
-        pts = np.stack([np.abs(u) if shape.mirror else u, v], -1).reshape(-1, 2)
-        d, t, _ = polyline_distance(pts, line, max(np.atleast_1d(shape.width)) / 2 + shape.softness)
+        pts = np.stack([u, v], -1).reshape(-1, 2)
+        d, t, _, _ = polyline_distance(pts, line, max(np.atleast_1d(shape.width)) / 2 + shape.softness)
         knots = control_arclength(shape.points, line, shape.smooth)
         half = _profile_at(shape.width, knots, t) / 2
         dens = _profile_at(shape.density, knots, t)
@@ -141,7 +145,7 @@ def coverage(shape, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         c = smoothstep(-shape.softness / 2, shape.softness / 2, half - d) * dens
         return c.reshape(u.shape)
     if isinstance(shape, Blob):
-        return gaussian(np.abs(u) if shape.mirror else u, v, shape.center, shape.sigma, shape.angle_deg)
+        return gaussian(u, v, shape.center, shape.sigma, shape.angle_deg)
     raise TypeError(type(shape).__name__)
 
 
@@ -155,25 +159,16 @@ def gaussian(u, v, center, sigma, angle_deg: float = 0.0) -> np.ndarray:
 
 
 def bounds(shape) -> tuple[float, float, float, float]:
-    """(u0, u1, v0, v1) outside which the shape's coverage is 0 (gaussians: 3.5 sigma), u signed,
-    mirrored shapes on both halves."""
+    """(u0, u1, v0, v1) outside which the shape's coverage is 0 (gaussians: 3.5 sigma)."""
     if isinstance(shape, Blob):
         r = 3.5 * max(shape.sigma)
         pts = np.array([[shape.center[0] - r, shape.center[1] - r], [shape.center[0] + r, shape.center[1] + r]])
         pad = 0.0
     elif isinstance(shape, Outline):
-        pts, _ = outline_polygon(shape)
+        pts = outline_polygon(shape)
         pad = shape.softness
     else:
         pts = curve(shape.points, closed=False, smooth=shape.smooth)
         pad = max(np.atleast_1d(shape.width)) / 2 + shape.softness
-    return _bbox(pts, pad, shape.mirror)
-
-
-def _bbox(pts: np.ndarray, pad: float, mirror: bool) -> tuple[float, float, float, float]:
-    u0, v0 = pts.min(axis=0) - pad
-    u1, v1 = pts.max(axis=0) + pad
-    if mirror:
-        m = max(abs(u0), abs(u1))
-        u0, u1 = -m, m
+    (u0, v0), (u1, v1) = pts.min(axis=0) - pad, pts.max(axis=0) + pad
     return float(u0), float(u1), float(v0), float(v1)

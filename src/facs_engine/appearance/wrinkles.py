@@ -1,11 +1,12 @@
 """Bake wrinkle regions into per-channel detail maps (height -> gradient + darkening), pure numpy.
 
 A region's pattern gives a height field h(u, v) in cm (< 0 in a groove, > 0 on a bulge) times its soft
-area mask, at weight 1. Each region has two channels, ``name.L`` and ``name.R``: the field split at
-the midline by a smooth step in u (so L + R is the whole region and a one-sided AU moves only its side).
+area mask, at weight 1. Both halves of the face share the map (:mod:`facs_engine.uv`); a region has
+two weights, ``name.L`` and ``name.R``, and each half of the face shows the region at its side's
+weight (the renderer blends them by the interpolated :func:`facs_engine.uv.skin_side`).
 
-Each channel is baked on its own tile (its region's bounding box) of a global grid over the
-parametric plane and stored as RGBA float32 texels:
+Each region is baked once, on its own tile (its bounding box) of a global grid over the designed
+half's parametric plane, and stored as RGBA float32 texels:
 
 * R, G: dh/ds, dh/dt, the height gradient in texture coordinates (cm per unit s, t), by central
   differences of the baked height; the shader turns a weighted sum of them into a normal with
@@ -13,7 +14,7 @@ parametric plane and stored as RGBA float32 texels:
 * B: darkening 0..1 (multiply the albedo by 1 - sum of weight x B);
 * A: the height itself, cm (previews and exports; the shader does not need it).
 
-Everything is linear in the channel weights, so a frame's detail is sum_k w_k x channel_k.
+Everything is linear in the weights, so a side's detail is sum_k w_k,side x region_k.
 """
 
 from __future__ import annotations
@@ -29,13 +30,11 @@ from .shapes import bounds, control_arclength, coverage, curve, gaussian, polyli
 
 #: Default texels per design cell of the wrinkle maps (finer than the colour map: grooves are narrow).
 WRINKLE_PIXELS_PER_CELL = 24
-#: Half-width (cells of u) of the smooth step that splits a region into its .L and .R channels.
-MIDLINE_BLEND = 0.25
 SIDES = ("L", "R")
 
 
 def channel_names(appearance: Appearance | None) -> tuple[str, ...]:
-    """The W wrinkle channels, in order: ``region.L``, ``region.R`` for each region of the face file."""
+    """The W = 2R wrinkle weights, in order: ``region.L``, ``region.R`` for each region of the face file."""
     if appearance is None:
         return ()
     return tuple(f"{name}.{side}" for name in appearance.wrinkles for side in SIDES)
@@ -78,7 +77,7 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
         pts = np.stack([u, v], -1).reshape(-1, 2)
         w_max = max(np.atleast_1d(pattern.width))
         reach = 4 * w_max + (1.5 * w_max + 4.5 * pattern.bulge_width if pattern.bulge else 0.0)
-        dist, t, side = polyline_distance(pts, line, reach)
+        dist, t, across, past = polyline_distance(pts, line, reach)
         knots = control_arclength(pattern.points, line, pattern.smooth)
         w = _profile(pattern.width, knots, t)
         k = _profile(pattern.strength, knots, t)
@@ -86,8 +85,11 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
         h = -g
         if pattern.bulge > 0:
             want = 1.0 if pattern.bulge_side == "right" else -1.0
-            sd = dist * side * want  # > 0 on the bulge's side
-            h = h + pattern.bulge * k * np.exp(-0.5 * ((sd - 1.5 * w - pattern.bulge_width) / pattern.bulge_width) ** 2)
+            sd = np.where(np.isfinite(dist), across * want, -np.inf)  # > 0 on the bulge's side
+            bw = pattern.bulge_width
+            # the bulge runs beside the groove and rounds off past the curve's ends
+            end = np.exp(-0.5 * (past / bw) ** 2)
+            h = h + pattern.bulge * k * end * np.exp(-0.5 * ((sd - 1.5 * w - bw) / bw) ** 2)
         return h.reshape(u.shape), g.reshape(u.shape)
     if isinstance(pattern, Dimple):
         g = gaussian(u, v, pattern.center, pattern.sigma, pattern.angle_deg)
@@ -146,31 +148,21 @@ def region_bounds(region: WrinkleRegion) -> tuple[float, float, float, float]:
         else:  # a dimple or bulge (lines and pits require an area)
             r = 3.5 * max(p.sigma)
             u0, u1, v0, v1 = p.center[0] - r, p.center[0] + r, p.center[1] - r, p.center[1] + r
-    if region.mirror:
-        m = max(abs(u0), abs(u1))
-        u0, u1 = -m, m
     return float(u0), float(u1), float(v0), float(v1)
 
 
 def region_field(region: WrinkleRegion, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(height cm, darkening 0..1) of a region at weight 1, both sides."""
-    uu = np.abs(u) if region.mirror else u
-    h, g = groove(region.pattern, uu, v)
+    """(height cm, darkening 0..1) of a region at weight 1 at design (u, v) of the designed half."""
+    h, g = groove(region.pattern, u, v)
     if region.area is not None:
         m = coverage(region.area, u, v)
         h, g = h * m, g * m
     return h * region.depth, np.clip(g * region.darken, 0.0, 1.0)
 
 
-def side_weight(u: np.ndarray, side: str) -> np.ndarray:
-    """Share of the field at u that belongs to the .L (u > 0) or .R channel; the two sum to 1."""
-    left = smoothstep(-MIDLINE_BLEND, MIDLINE_BLEND, u)
-    return left if side == "L" else 1.0 - left
-
-
 @dataclass(frozen=True)
 class WrinkleTile:
-    """One channel's baked map: ``texels`` (h, w, 4) float32 = (dh/ds, dh/dt, darkening, height cm)
+    """One region's baked map: ``texels`` (h, w, 4) float32 = (dh/ds, dh/dt, darkening, height cm)
     on texel box ``box`` = (y0, y1, x0, x1) of the global wrinkle grid (image order, end exclusive)."""
 
     name: str
@@ -180,21 +172,28 @@ class WrinkleTile:
 
 @dataclass(frozen=True)
 class WrinkleMaps:
-    """All channels of a face: ``tiles`` in :func:`channel_names` order, on ``grid``."""
+    """All regions of a face: ``tiles`` in the face file's order, on ``grid``. Channel ``2k`` of a
+    weight vector is region k's .L weight, ``2k + 1`` its .R weight (:func:`channel_names`)."""
 
     grid: TextureGrid
     tiles: tuple[WrinkleTile, ...]
 
     @property
-    def channels(self) -> tuple[str, ...]:
+    def regions(self) -> tuple[str, ...]:
         return tuple(t.name for t in self.tiles)
 
-    def compose(self, weights: np.ndarray) -> np.ndarray:
-        """(H, W, 4) float32 full-grid map of the weighted sum of the channels (CPU reference of what
-        the shader sums per pixel; for previews, tests and exports that bake a pose)."""
+    @property
+    def channels(self) -> tuple[str, ...]:
+        return tuple(f"{t.name}.{side}" for t in self.tiles for side in SIDES)
+
+    def compose(self, weights: np.ndarray, side: str = "L") -> np.ndarray:
+        """(H, W, 4) float32 full-grid map that one side of the face shows for a (2R,) weight vector:
+        the sum of the regions weighted by that side's weights (the CPU reference of the shader's
+        sum; for previews, tests and exporters that bake a pose)."""
         w = np.asarray(weights, dtype=np.float32)
-        if w.shape != (len(self.tiles),):
-            raise ValueError(f"need {len(self.tiles)} weights, got shape {w.shape}")
+        if w.shape != (2 * len(self.tiles),):
+            raise ValueError(f"need {2 * len(self.tiles)} weights (.L, .R per region), got shape {w.shape}")
+        w = w[SIDES.index(side) :: 2]
         out = np.zeros((self.grid.height, self.grid.width, 4), dtype=np.float32)
         for wk, tile in zip(w, self.tiles):
             if wk:
@@ -207,32 +206,22 @@ class WrinkleMaps:
 def bake_wrinkles(
     appearance: Appearance | None, domain: UVDomain, pixels_per_cell: float = WRINKLE_PIXELS_PER_CELL
 ) -> WrinkleMaps:
-    """Bake every wrinkle channel of a face (once per face; a frame only weights them)."""
+    """Bake every wrinkle region of a face (once per face; a frame only weights them)."""
     grid = TextureGrid(domain, pixels_per_cell)
     tiles = []
-    du, dv = grid.cell
-    ds, dt = du / (2 * domain.u_max), dv / (domain.v_max - domain.v_min)
+    ds, dt = 1.0 / grid.width, 1.0 / grid.height
     for name, region in (appearance.wrinkles.items() if appearance is not None else ()):
-        u0, u1, v0, v1 = region_bounds(region)
-        full = grid.box(u0, u1, v0, v1)
-        u, v = grid.uv(full)
+        y0, y1, x0, x1 = grid.box(*region_bounds(region))
+        u, v = grid.uv((y0, y1, x0, x1))
         h, dark = region_field(region, u, v)
-        for side in SIDES:
-            sw = side_weight(u, side)
-            hs, ks = h * sw, dark * sw
-            y0, y1, x0, x1 = full
-            live = np.flatnonzero((np.abs(hs) > 1e-7).any(axis=0) | (ks > 1e-6).any(axis=0))
-            if len(live) == 0 or y1 - y0 < 3:
-                tiles.append(WrinkleTile(f"{name}.{side}", (y0, y0, x0, x0), np.zeros((0, 0, 4), np.float32)))
-                continue
-            a, b = max(0, live[0] - 1), min(x1 - x0, live[-1] + 2)
-            hs, ks = hs[:, a:b], ks[:, a:b]
-            texels = np.empty(hs.shape + (4,), dtype=np.float32)
-            # Image rows grow downward while t grows upward: dh/dt = -dh/d(row) / dt.
-            g_row, g_col = np.gradient(hs) if min(hs.shape) > 1 else (np.zeros_like(hs), np.zeros_like(hs))
-            texels[..., 0] = g_col / ds
-            texels[..., 1] = -g_row / dt
-            texels[..., 2] = ks
-            texels[..., 3] = hs
-            tiles.append(WrinkleTile(f"{name}.{side}", (y0, y1, x0 + a, x0 + b), texels))
+        if h.size == 0 or min(h.shape) < 2:
+            tiles.append(WrinkleTile(name, (y0, y0, x0, x0), np.zeros((0, 0, 4), np.float32)))
+            continue
+        texels = np.empty(h.shape + (4,), dtype=np.float32)
+        g_row, g_col = np.gradient(h)  # per texel; s grows with columns, t with rows (image order)
+        texels[..., 0] = g_col / ds
+        texels[..., 1] = g_row / dt
+        texels[..., 2] = dark
+        texels[..., 3] = h
+        tiles.append(WrinkleTile(name, (y0, y1, x0, x1), texels))
     return WrinkleMaps(grid, tuple(tiles))

@@ -1,8 +1,10 @@
 """The face file's ``appearance``: colour layers and wrinkle regions painted over the lattice's (u, v).
 
-Coordinates: ``u`` is the design column (0 on the front midline, > 0 toward the face's left, < 0 the
-mirror side), ``v`` the design row (0 the first layer below the crown, growing down). Fractions are
-fine: (2.5, 30.25) lies between columns 2 and 3, a quarter of the way from row 30 to 31. Because
+Coordinates: ``u`` is the design column (0 on the front midline, growing round the designed half to
+the back midline), ``v`` the design row (0 the first layer below the crown, growing down). Fractions
+are fine: (2.5, 30.25) lies between columns 2 and 3, a quarter of the way from row 30 to 31. Both
+halves share the maps (:mod:`facs_engine.uv`): paint the designed half; a one-sided AU's wrinkles
+differ between the sides through their weights, not the maps. Because
 subdivision keeps every point's design coordinate (``Lattice.row_params``), a map painted here covers
 the same skin before and after refinement, and on any face whose rows and columns play the same roles.
 See docs/appearance.md.
@@ -36,16 +38,14 @@ def _profile(values: float | list[float], n_points: int, what: str) -> None:
 class Outline(Strict):
     """A closed soft-edged shape: a polygon, or (``smooth``) the closed Catmull-Rom curve through its points.
 
-    With ``mirror`` an outline whose first and last points lie on u = 0 is closed through its mirror
-    image (one shape across the midline, no edge on it: the lips); any other mirrored outline is
-    painted again at -u.
+    An outline whose first and last points lie on u = 0 is closed through its mirror image (one
+    shape across the midline, with no edge on it: the lips).
     """
 
     kind: Literal["outline"]
     points: list[UV] = Field(min_length=3)
     smooth: bool = Field(True, description="round the polygon into a curve through its points")
     softness: Cells = Field(0.3, description="width of the soft edge (coverage 0 -> 1), cells")
-    mirror: bool = True
 
 
 class Band(Strict):
@@ -58,7 +58,6 @@ class Band(Strict):
     density: Annotated[float, Field(ge=0, le=1)] | list[Annotated[float, Field(ge=0, le=1)]] = 1.0
     smooth: bool = True
     softness: Cells = 0.2
-    mirror: bool = True
 
     @model_validator(mode="after")
     def _profiles(self) -> "Band":
@@ -74,7 +73,6 @@ class Blob(Strict):
     center: UV
     sigma: tuple[Cells, Cells]
     angle_deg: float = 0.0
-    mirror: bool = True
 
 
 Shape = Annotated[Outline | Band | Blob, Field(discriminator="kind")]
@@ -91,7 +89,7 @@ class ColorLayer(Strict):
     )
     fade: list[tuple[Annotated[float, Field(ge=0)], Annotated[float, Field(ge=0, le=1)]]] = Field(
         default_factory=list,
-        description="[[|u|, weight], ...] with |u| increasing: opacity multiplier, piecewise linear in |u| "
+        description="[[u, weight], ...] with u increasing: opacity multiplier, piecewise linear in u "
         "(tapers the lip corners); empty: 1 everywhere",
     )
 
@@ -100,7 +98,7 @@ class ColorLayer(Strict):
     def _increasing(cls, v: list) -> list:
         us = [p[0] for p in v]
         if any(b <= a for a, b in zip(us, us[1:])):
-            raise ValueError("fade points need increasing |u|")
+            raise ValueError("fade points need increasing u")
         return v
 
 
@@ -188,15 +186,14 @@ class WrinkleRegion(Strict):
     """A wrinkle region: a ``pattern`` of grooves inside a soft ``area`` mask, ``depth`` cm deep at
     weight 1, darkened by ``darken`` (0..1, multiplied into the skin colour) in the grooves.
 
-    An AU names the region in its ``wrinkles:``; the region's .L and .R halves (split at u = 0)
-    follow the AU's left and right intensities.
+    An AU names the region in its ``wrinkles:``; the region's .L and .R weights follow the AU's left
+    and right intensities (both halves share the map; each half of the face takes its side's weight).
     """
 
     pattern: Pattern
     area: Shape | None = Field(None, description="soft mask; required for lines and pits")
     depth: float = Field(gt=0, le=1.0, description="groove depth (or bulge height) at weight 1, cm")
     darken: float = Field(0.0, ge=0, le=1, description="colour darkening at the bottom of a groove at weight 1")
-    mirror: bool = Field(True, description="the pattern is painted on both halves (at |u|)")
 
     @model_validator(mode="after")
     def _area(self) -> "WrinkleRegion":
@@ -225,8 +222,8 @@ def _shape_points(shape) -> list[tuple[tuple, tuple[float, float]]]:
 
 
 def appearance_findings(app: Appearance, u_max: float, v_max: float):
-    """Yield (location, message) for coordinates outside the lattice's (u, v) plane:
-    |u| <= u_max (the back midline), -1 <= v <= v_max (the crown pole to the last row)."""
+    """Yield (location, message) for coordinates outside the designed half's (u, v) plane:
+    0 <= u <= u_max (the back midline), 0 <= v <= v_max (the last row)."""
     items = [(("layers", n, "shape"), layer.shape) for n, layer in app.layers.items()]
     for n, region in app.wrinkles.items():
         items.append((("wrinkles", n, "pattern"), region.pattern))
@@ -234,7 +231,8 @@ def appearance_findings(app: Appearance, u_max: float, v_max: float):
             items.append((("wrinkles", n, "area"), region.area))
     for loc, shape in items:
         for sub, (u, v) in _shape_points(shape):
-            if abs(u) > u_max + 1e-9 or not -1.0 <= v <= v_max + 1e-9:
+            if not (-1e-9 <= u <= u_max + 1e-9 and -1e-9 <= v <= v_max + 1e-9):
                 yield ("appearance", *loc, *sub), (
-                    f"({u:g}, {v:g}) is outside the lattice's (u, v) plane: |u| <= {u_max:g}, -1 <= v <= {v_max:g}"
+                    f"({u:g}, {v:g}) is outside the designed half's (u, v) plane: 0 <= u <= {u_max:g}, "
+                    f"0 <= v <= {v_max:g} (the other half shares the map)"
                 )
