@@ -27,9 +27,19 @@ def layer_alpha(layer: ColorLayer, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """(h, w) opacity of one layer at texel centres: coverage x opacity x fade(u)."""
     a = coverage(layer.shape, u, v) * layer.opacity
     if layer.fade:
-        f = np.asarray(layer.fade, dtype=np.float64)
-        a = a * np.interp(u, f[:, 0], f[:, 1])
+        a = a * smooth_interp(u, np.asarray(layer.fade, dtype=np.float64))
     return a
+
+
+def smooth_interp(x: np.ndarray, knots: np.ndarray) -> np.ndarray:
+    """Piecewise interpolation of [[x_k, y_k], ...] with a smoothstep between knots (no kinks, so a
+    fade leaves no visible edge), constant beyond the ends."""
+    xs, ys = knots[:, 0], knots[:, 1]
+    if len(xs) == 1:
+        return np.full_like(x, ys[0], dtype=np.float64)
+    k = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, len(xs) - 2)
+    t = np.clip((x - xs[k]) / (xs[k + 1] - xs[k]), 0.0, 1.0)
+    return ys[k] + (ys[k + 1] - ys[k]) * t * t * (3.0 - 2.0 * t)
 
 
 def bake_color_map(

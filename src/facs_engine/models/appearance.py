@@ -89,7 +89,7 @@ class ColorLayer(Strict):
     )
     fade: list[tuple[Annotated[float, Field(ge=0)], Annotated[float, Field(ge=0, le=1)]]] = Field(
         default_factory=list,
-        description="[[u, weight], ...] with u increasing: opacity multiplier, piecewise linear in u "
+        description="[[u, weight], ...] with u increasing: opacity multiplier, smoothstepped between the points "
         "(tapers the lip corners); empty: 1 everywhere",
     )
 
