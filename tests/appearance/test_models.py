@@ -44,7 +44,7 @@ def test_bad_regions_are_reported_at_their_line():
     assert "bad.yaml:9:" in text and "increasing u" in text
     assert "bad.yaml:12:" in text or "bad.yaml:11:" in text
     assert "needs an area" in text
-    assert "inner < outer" in text
+    assert "inner < outer" in text and "wrinkles.crow.pattern: need" in text  # no union tag in the path
     assert "bad.yaml:17:" in text and "wrinkles.crow.darkn" in text and "did you mean 'darken'" in text
 
 
