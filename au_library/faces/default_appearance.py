@@ -1,0 +1,154 @@
+"""The default face's appearance section (colour layers and wrinkle regions), for design_default.py.
+
+Kept apart from the geometry so the two can change independently. Coordinates are (u, v) =
+(design column, design row) of the default lattice, written from the design script's row and column
+names (``ROW``, ``COL``), so they follow when rows are added or renamed. See docs/appearance.md.
+"""
+
+from __future__ import annotations
+
+
+def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
+    """YAML lines of the face file's ``appearance:`` section."""
+
+    def v(name: str, d: float = 0.0) -> float:
+        return round(ROW[name] + d, 3)
+
+    def pts(*p) -> str:
+        return "[" + ", ".join(f"[{round(a, 3)}, {b}]" for a, b in p) + "]"
+
+    mc = COL["mouth_corner"]        # 7
+    oc = COL["outer_canthus"]       # 13
+    ic = COL["inner_canthus"]       # 5
+    pupil = COL["pupil"]            # 9
+    wing = COL["nose_wing"]         # 4
+    return [
+        "appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); docs/appearance.md",
+        "  base_color: [0.86, 0.66, 0.56]",
+        "  layers:",
+        "    # subtle regional tints first, then the features",
+        "    cheeks:",
+        f"      shape: {{kind: blob, center: [{pupil + 2}, {v('malar', 0.5)}], sigma: [2.6, 1.6]}}",
+        "      color: [0.89, 0.57, 0.52]",
+        "      opacity: 0.35",
+        "    nose:",
+        f"      shape: {{kind: blob, center: [0, {v('nose_tip')}], sigma: [1.8, 1.1]}}",
+        "      color: [0.88, 0.58, 0.52]",
+        "      opacity: 0.3",
+        "    lids:   # faintly pink-brown, never dark (dark lids read as a squint)",
+        f"      shape: {{kind: blob, center: [{pupil}, {v('lid_upper')}], sigma: [2.8, 1.0]}}",
+        "      color: [0.82, 0.60, 0.56]",
+        "      opacity: 0.3",
+        "    lips:   # the vermilion: cupid's bow on the upper border, corners that taper",
+        "      shape:",
+        "        kind: outline",
+        "        points: " + pts(
+            (0, v("upper_lip_border", 0.4)), (0.7, v("upper_lip_border", 0.15)), (1.3, v("upper_lip_border", -0.05)),
+            (2.3, v("upper_lip_border", 0.2)), (4.3, v("upper_lip_border", 0.75)), (6.0, v("upper_vermilion", 0.7)),
+            (mc + 0.15, v("mouth_u1")), (mc + 0.3, v("mouth_back")), (mc + 0.15, v("mouth_l1")),
+            (6.0, v("lip_margin_lower", 0.6)), (4.0, v("lower_vermilion", 0.55)), (2.0, v("lower_lip_border", -0.05)),
+            (0, v("lower_lip_border", 0.05)),
+        ),
+        "        softness: 0.35",
+        "      color: [0.74, 0.41, 0.40]",
+        "      opacity: 0.95",
+        f"      fade: [[0, 1.0], [{mc - 2.0}, 1.0], [{mc + 0.3}, 0.45]]",
+        "    eyebrows:   # a hair band along the brow ridge: sparse head, dense body, thin fading tail",
+        "      shape:",
+        "        kind: band",
+        "        points: " + pts(
+            (ic - 0.8, v("brow", 0.25)), (ic + 1.5, v("brow", -0.15)), (pupil + 1.0, v("brow_top", 0.55)),
+            (oc - 0.5, v("brow_top", 0.6)), (oc + 2.0, v("brow", 0.45)),
+        ),
+        "        width: [1.0, 1.1, 1.0, 0.8, 0.35]",
+        "        density: [0.45, 0.85, 0.9, 0.75, 0.3]",
+        "        softness: 0.3",
+        "      color: [0.22, 0.15, 0.11]",
+        "      opacity: 0.9",
+        "  wrinkles:",
+        "    forehead_lines_medial:   # AU1: horizontal lines over the middle of the forehead",
+        f"      pattern: {{kind: lines, origin: [0, {v('forehead_2', 0.3)}], spacing: 0.7, width: 0.09, bend: -0.006}}",
+        "      area:",
+        "        kind: outline",
+        "        points: " + pts((0, v("forehead_0", 0.8)), (5.0, v("forehead_0", 0.9)), (7.5, v("forehead_2", 0.2)),
+                                (5.5, v("brow_top", -0.3)), (0, v("brow_top", -0.4))),
+        "        softness: 1.2",
+        "      depth: 0.05",
+        "      darken: 0.3",
+        "    forehead_lines_lateral:   # AU2: the same lines over the outer forehead",
+        f"      pattern: {{kind: lines, origin: [0, {v('forehead_2', 0.3)}], spacing: 0.7, width: 0.09, bend: -0.006}}",
+        f"      area: {{kind: blob, center: [{pupil + 1}, {v('forehead_2', 0.1)}], sigma: [2.4, 0.9]}}",
+        "      depth: 0.05",
+        "      darken: 0.3",
+        "    glabella_furrows:   # AU4: vertical furrows between the brows",
+        f"      pattern: {{kind: lines, origin: [0.9, {v('brow')}], angle_deg: 84, spacing: 1.0, width: 0.12, count: 1}}",
+        f"      area: {{kind: blob, center: [0.9, {v('brow', 0.3)}], sigma: [0.9, 1.3]}}",
+        "      depth: 0.09",
+        "      darken: 0.4",
+        "    brow_bulge:   # AU4: skin bunched above the inner brow",
+        f"      pattern: {{kind: bulge, center: [{ic - 1.5}, {v('brow_top', -0.2)}], sigma: [1.6, 0.7], angle_deg: -15}}",
+        "      depth: 0.12",
+        "    nose_bridge_lines:   # AU9: horizontal wrinkles across the root of the nose",
+        f"      pattern: {{kind: lines, origin: [0, {v('socket_back')}], angle_deg: 8, spacing: 1.6, width: 0.2}}",
+        "      area:",
+        "        kind: outline",
+        "        points: " + pts((0, v("lid_margin_upper")), (wing - 1.0, v("lid_margin_upper", 0.5)),
+                                (wing - 0.6, v("lid_margin_lower", 0.5)), (0, v("lid_margin_lower", 0.8))),
+        "        softness: 1.0",
+        "      depth: 0.035",
+        "      darken: 0.25",
+        "    nose_side_lines:   # AU9: oblique wrinkles down the side of the nose",
+        f"      pattern: {{kind: lines, origin: [{wing}, {v('lid_lower')}], angle_deg: 65, spacing: 0.55, width: 0.1}}",
+        f"      area: {{kind: blob, center: [{wing - 0.5}, {v('lid_cheek', 0.5)}], sigma: [0.9, 1.4]}}",
+        "      depth: 0.05",
+        "      darken: 0.3",
+        "    crows_feet:   # AU6: lines fanning out from the outer eye corner",
+        f"      pattern: {{kind: radial, center: [{oc + 0.2}, {v('socket_back')}], angles_deg: [-40, 40], count: 4,"
+        " inner: 0.9, outer: 3.6, width: 0.13}",
+        "      depth: 0.06",
+        "      darken: 0.35",
+        "    lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it",
+        "      pattern:",
+        "        kind: fold",
+        "        points: " + pts((ic + 1.0, v("lid_cheek", 0.2)), (pupil, v("lid_cheek", 0.5)), (oc - 0.5, v("lid_cheek", 0.1))),
+        "        width: 0.22",
+        "        strength: [0.4, 1.0, 0.5]",
+        "        bulge: 1.2",
+        "        bulge_side: left",
+        "        bulge_width: 0.6",
+        "      depth: 0.08",
+        "      darken: 0.2",
+        "    nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner",
+        "      pattern:",
+        "        kind: fold",
+        "        points: " + pts((wing + 0.4, v("nostril_in")), (wing + 1.6, v("upper_lip", 0.4)),
+                                (mc + 0.6, v("lip_margin_upper")), (mc + 1.2, v("mouth_back"))),
+        "        width: [0.35, 0.6, 0.65, 0.4]",
+        "        strength: [0.6, 1.0, 0.9, 0.15]",
+        "        bulge: 0.7",
+        "        bulge_side: left",
+        "        bulge_width: 1.0",
+        "      depth: 0.18",
+        "      darken: 0.45",
+        "    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss",
+        "      pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}",   # rows ~2x taller than cols here
+        "      area:",
+        "        kind: outline",
+        "        points: " + pts((0, v("mentolabial", 0.4)), (2.4, v("mentolabial", 0.6)), (3.4, v("chin", 0.6)),
+                                (2.6, v("chin_low", 0.7)), (0, v("chin_low", 0.9))),
+        "        softness: 0.8",
+        "      depth: 0.05",
+        "      darken: 0.1",
+        "    mentolabial_furrow:   # AU17: the furrow under the lower lip deepens",
+        "      pattern:",
+        "        kind: fold",
+        "        points: " + pts((0, v("mentolabial", -0.1)), (2.5, v("mentolabial", -0.2)), (4.0, v("lower_lip_border", 0.3))),
+        "        width: 0.25",
+        "        strength: [1.0, 0.8, 0.2]",
+        "      depth: 0.08",
+        "      darken: 0.25",
+        "    dimple:   # AU14: the dimple beside the tightened mouth corner",
+        f"      pattern: {{kind: dimple, center: [{mc + 2.2}, {v('mouth_back')}], sigma: [0.7, 3.0]}}",
+        "      depth: 0.3",
+        "      darken: 0.45",
+    ]
