@@ -263,4 +263,9 @@ def aus_from_keys(aus: dict[str, float]) -> dict[AURef, float]:
 def _yaml_files(folder: Path) -> list[Path]:
     if folder.is_file():
         return [folder]
-    return sorted(p for p in folder.rglob("*.yaml") if not any(part.startswith(".") for part in p.parts))
+    # mappings/ holds name tables (facs_engine.mappings), not library items.
+    return sorted(
+        p
+        for p in folder.rglob("*.yaml")
+        if not any(part.startswith(".") for part in p.parts) and "mappings" not in p.relative_to(folder).parts[:-1]
+    )

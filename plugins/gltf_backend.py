@@ -1,0 +1,215 @@
+"""The ``gltf`` back end: the head as one glTF 2.0 file with a morph target per AU side, joints and animation.
+
+``--out`` names the file (``face.glb``), or a folder that gets ``<name>.glb`` (``<name>.gltf`` +
+``<name>.bin`` with ``format=gltf``). Options (``--set KEY=VALUE``):
+
+* ``format``: ``glb`` (default) or ``gltf`` (JSON + .bin beside it);
+* ``units``: ``m`` (default, glTF's unit: positions scaled by 0.01) or ``cm`` (the engine's);
+* ``mode``: ``auto`` (default: ``animation`` for more than one frame, else ``pose``), ``animation``
+  (morph weights and joint rotations per frame, LINEAR), ``pose`` (the last frame as the mesh's default
+  weights and the joints' rest transforms), ``rest`` (the rest mesh alone: no targets, no joints);
+* ``names``: ``facs`` (targets ``AU12.L``, ``AU12.R``) or ``arkit`` (the 52 ARKit blendshapes of
+  ``au_library/mappings/arkit52.yaml``, each the sum of its AUs' targets; shapes without an AU are
+  zero targets; per-frame weights are the least-squares fit of the AU weights).
+
+What the morph targets and joints hold, and where they differ from the engine: ``facs_engine.morphs``.
+Files are written atomically: a failed run leaves nothing new on disk.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from facs_engine.backend import Backend
+from facs_engine.errors import FacsError
+from facs_engine.formats import gltf
+from facs_engine.frame import Frame, SequenceInfo
+from facs_engine.hookspecs import hookimpl
+from facs_engine.morphs import MorphRig
+from facs_engine.normals import VertexNormals
+from facs_engine.uv import skin_uv
+
+try:  # the formats-obj helper moves the atomic writer into the core (issue 8 item 6)
+    from facs_engine.atomic import write_atomic
+except ImportError:  # pragma: no cover - until that merge
+    from .atomic import write_atomic
+
+from .materials import MATERIALS, OTHER_MATERIAL
+
+UNIT_SCALE = {"m": 0.01, "cm": 1.0}
+
+
+class GltfBackend(Backend):
+    name = "gltf"
+    description = "glTF 2.0 (.glb or .gltf + .bin): morph target per AU side, jaw/eye/head joints, animation"
+
+    class Options(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+
+        format: Literal["glb", "gltf"] = "glb"
+        units: Literal["m", "cm"] = "m"
+        mode: Literal["auto", "animation", "pose", "rest"] = "auto"
+        names: Literal["facs", "arkit"] = "facs"
+
+    def start(self, info: SequenceInfo) -> None:
+        if info.rig is None:
+            raise FacsError("backend gltf: the sequence carries no rig (SequenceInfo.rig) to export")
+        self.info = info
+        self.path = self._target_path(info.name)
+        self._states: list[tuple[dict[str, float], dict[str, float]]] = []
+
+    def frame(self, frame: Frame) -> None:
+        self._states.append((dict(frame.intensities), dict(frame.rotations)))
+
+    def finish(self, error: BaseException | None) -> None:
+        if error is not None or not self._states:
+            return
+        doc, data = gltf.build(self.scene())
+        if self.options.format == "glb":
+            write_atomic(self.path, gltf.glb_bytes(doc, data))
+        else:
+            bin_path = self.path.with_suffix(".bin")
+            text, data = gltf.gltf_files(doc, data, bin_path.name)
+            write_atomic(bin_path, data)
+            write_atomic(self.path, text)
+
+    # -- the scene ---------------------------------------------------------------------------------
+    def _target_path(self, name: str) -> Path:
+        suffix = "." + self.options.format
+        out = self.out if self.out is not None else Path("out")
+        if out.suffix.lower() in (".glb", ".gltf"):
+            if out.suffix.lower() != suffix:
+                raise FacsError(f"backend gltf: --out {out} does not end in {suffix} (format={self.options.format})")
+            out.parent.mkdir(parents=True, exist_ok=True)
+            return out
+        out.mkdir(parents=True, exist_ok=True)
+        return out / f"{name}{suffix}"
+
+    def scene(self) -> gltf.Scene:
+        """The gltf.Scene of the collected frames (in the file's units)."""
+        info, opts = self.info, self.options
+        mesh = info.mesh
+        s = UNIT_SCALE[opts.units]
+        rest = mesh.rest.astype(np.float64)
+        normals_of = VertexNormals(len(rest), mesh.triangles, mesh.skin, info.creases)
+        rest_normals = _unit(normals_of(rest))
+        prims, materials = _primitives(mesh)
+        extras = {"face": info.face, "fps": info.fps, "units": opts.units, "source": "facs-engine"}
+        common = dict(name=info.name, positions=rest * s, normals=rest_normals, primitives=prims,
+                      materials=materials, uv=skin_uv(mesh), extras=extras)
+        if opts.mode == "rest":
+            return gltf.Scene(**common)
+
+        mr = MorphRig(info.rig)
+        names, deltas, weights = self._targets_and_weights(mr)
+        targets = []
+        for name, d in zip(names, deltas):
+            if np.any(d):
+                dn = (_unit(normals_of(rest + d)) - rest_normals) * (np.abs(d).max(axis=1) > 0)[:, None]
+            else:
+                dn = np.zeros_like(d)
+            targets.append(gltf.Target(name, (d * s).astype(np.float32), dn.astype(np.float32)))
+
+        poses = [mr.joint_pose(rot) for _, rot in self._states]
+        mode = opts.mode if opts.mode != "auto" else ("animation" if len(self._states) > 1 else "pose")
+        shown = poses[-1] if mode == "pose" else mr.joint_pose({})
+        nodes = []
+        for k, j in enumerate(mr.joints):
+            ibm = np.eye(4)
+            ibm[:3, 3] = -j.bind * s
+            nodes.append(gltf.Node(j.name, j.parent, shown.translations[k] * s, shown.rotations[k], ibm))
+        animation = None
+        if mode == "animation":
+            times = np.arange(len(self._states)) / info.fps
+            rots = np.stack([p.rotations for p in poses], axis=1)  # (J, F, 4)
+            trans = np.stack([p.translations for p in poses], axis=1) * s
+            rest_pose = mr.joint_pose({})
+            animation = gltf.Animation(
+                info.name,
+                times,
+                weights,
+                {k: _canonical_quaternions(rots[k]) for k in range(len(nodes)) if not np.allclose(rots[k], rest_pose.rotations[k])},
+                {k: trans[k] for k in range(len(nodes)) if not np.allclose(trans[k], rest_pose.translations[k] * s)},
+            )
+        return gltf.Scene(
+            **common,
+            targets=targets,
+            default_weights=weights[-1] if mode == "pose" else np.zeros(len(targets)),
+            nodes=nodes,
+            joints=mr.joint_indices,
+            weights=mr.joint_weights,
+            animation=animation,
+        )
+
+    def _targets_and_weights(self, mr: MorphRig) -> tuple[list[str], list[np.ndarray], np.ndarray]:
+        """Target names, (V, 3) cm deltas and (F, M) per-frame weights for the chosen naming."""
+        au_w = np.stack([mr.effective_weights(mr.weights(i)) for i, _ in self._states])
+        au_deltas = np.stack([t.delta for t in mr.targets]) if mr.targets else np.zeros((0,) + mr.rig.mesh.rest.shape)
+        if self.options.names == "facs":
+            return mr.target_names, list(au_deltas), au_w
+        from facs_engine.mappings import arkit52
+
+        table = arkit52()
+        names = table.names
+        # M[:, k]: the AU-target weights of ARKit shape k at full weight.
+        M = np.zeros((len(mr.targets), len(names)))
+        for k, name in enumerate(names):
+            if name in table.shapes:
+                M[:, k] = mr.weights(table.shapes[name])
+        deltas = list(np.tensordot(M.T, au_deltas, axes=1)) if len(mr.targets) else [np.zeros_like(mr.rig.mesh.rest)] * len(names)
+        weights = np.linalg.lstsq(M, au_w.T, rcond=None)[0].T if len(mr.targets) else np.zeros((len(au_w), len(names)))
+        return names, deltas, weights
+
+
+def _primitives(mesh) -> tuple[list[gltf.Primitive], dict[str, gltf.Material]]:
+    """One primitive per (part, material), the palette's colours as PBR materials (iris per eye)."""
+    prims: list[gltf.Primitive] = []
+    materials: dict[str, gltf.Material] = {}
+    for part in mesh.parts:
+        runs: dict[str, list[np.ndarray]] = {}
+        for mat, a, b in part.materials:
+            runs.setdefault(mat, []).append(mesh.triangles[a:b])
+        for mat, tris in runs.items():
+            colour = MATERIALS.get(mat, OTHER_MATERIAL)[0]
+            key = mat
+            if mat == "iris" and part.name in mesh.iris_colors:
+                colour, key = tuple(mesh.iris_colors[part.name]), f"iris.{part.name}"
+            if key not in materials:
+                materials[key] = pbr(colour, *MATERIALS.get(mat, OTHER_MATERIAL)[1:])
+            prims.append(gltf.Primitive(f"{part.name}.{mat}", np.concatenate(tris), key))
+    return prims, materials
+
+
+def pbr(srgb: tuple[float, float, float], specular: float, shininess: float) -> gltf.Material:
+    """A palette entry as PBR metallic-roughness: linear base colour, dielectric, and the roughness whose
+    GGX lobe matches the Phong exponent (alpha = sqrt(2 / (n + 2)), roughness = sqrt(alpha))."""
+    c = np.asarray(srgb, dtype=np.float64)
+    linear = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    roughness = float(np.sqrt(np.sqrt(2.0 / (shininess + 2.0))))
+    return gltf.Material((*[float(x) for x in linear], 1.0), 0.0, min(max(roughness, 0.0), 1.0))
+
+
+def _unit(n: np.ndarray) -> np.ndarray:
+    """(V, 3) float32 unit normals; a vertex no face touches gets +z (glTF wants every normal unit length)."""
+    n = np.asarray(n, dtype=np.float32).copy()
+    length = np.linalg.norm(n, axis=1)
+    n[length < 0.5] = (0.0, 0.0, 1.0)
+    return n
+
+
+def _canonical_quaternions(q: np.ndarray) -> np.ndarray:
+    """(F, 4) quaternions with consecutive keys in the same hemisphere (LINEAR interpolation takes the short way)."""
+    q = q.copy()
+    for f in range(1, len(q)):
+        if np.dot(q[f], q[f - 1]) < 0:
+            q[f] = -q[f]
+    return q
+
+
+@hookimpl
+def register_backends(register):
+    register(GltfBackend)
