@@ -40,6 +40,22 @@ want="$(cat pyproject.toml | sha256sum | cut -d' ' -f1)"
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "bootstrap: installing facs-engine and its dependencies into .venv" >&2
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null 2>&1 || true
-  .venv/bin/python -m pip install -q -e '.[test,render]'
+  extras=test,render
+  # Blender as a module (the glTF import test): wheels exist for CPython 3.11 only; FACS_NO_BLENDER=1 skips it.
+  if [ -z "${FACS_NO_BLENDER:-}" ] && .venv/bin/python -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))'; then
+    extras=$extras,blender
+  fi
+  .venv/bin/python -m pip install -q -e ".[$extras]"
   echo "$want" > "$stamp"
+fi
+
+# The Khronos glTF-Validator (npm gltf-validator) for the glTF tests, in the project-local .tools/.
+if ! command -v npm >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  echo "bootstrap: installing nodejs npm (apt)" >&2
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm >/dev/null || true
+fi
+if command -v npm >/dev/null && [ ! -f .tools/node_modules/gltf-validator/package.json ]; then
+  echo "bootstrap: installing gltf-validator into .tools/" >&2
+  mkdir -p .tools && npm install --silent --no-audit --no-fund --prefix .tools gltf-validator@2.0.0-dev.3.10 >/dev/null \
+    || echo "bootstrap: warning: npm could not install gltf-validator; the glTF validator tests will skip" >&2
 fi
