@@ -97,6 +97,7 @@ class GltfBackend(Backend):
         rest = mesh.rest.astype(np.float64)
         normals_of = VertexNormals(len(rest), mesh.triangles, mesh.skin, info.creases)
         rest_normals = _unit(normals_of(rest))
+        normal_deltas = _NormalDeltas(normals_of, rest)
         prims, materials = _primitives(mesh)
         extras = {"face": info.face, "fps": info.fps, "units": opts.units, "source": "facs-engine"}
         common = dict(name=info.name, positions=rest * s, normals=rest_normals, primitives=prims,
@@ -108,11 +109,7 @@ class GltfBackend(Backend):
         names, deltas, weights = self._targets_and_weights(mr)
         targets = []
         for name, d in zip(names, deltas):
-            if np.any(d):
-                dn = (_unit(normals_of(rest + d)) - rest_normals) * (np.abs(d).max(axis=1) > 0)[:, None]
-            else:
-                dn = np.zeros_like(d)
-            targets.append(gltf.Target(name, (d * s).astype(np.float32), dn.astype(np.float32)))
+            targets.append(gltf.Target(name, (d * s).astype(np.float32), normal_deltas(d)))
 
         poses = [mr.joint_pose(rot) for _, rot in self._states]
         mode = opts.mode if opts.mode != "auto" else ("animation" if len(self._states) > 1 else "pose")
@@ -193,12 +190,47 @@ def pbr(srgb: tuple[float, float, float], specular: float, shininess: float) -> 
     return gltf.Material((*[float(x) for x in linear], 1.0), 0.0, min(max(roughness, 0.0), 1.0))
 
 
+class _NormalDeltas:
+    """Morph-target NORMAL deltas: the change of the vertex normals (the engine's rule, creases included)
+    when the target's full delta is added, computed only over the triangles the target moves."""
+
+    def __init__(self, normals_of: VertexNormals, rest: np.ndarray):
+        self.tris = normals_of.triangles
+        self.rest = rest
+        self.incidence = normals_of.matrix.tocsc()  # (V, T): column slices per target
+        self.face0 = self._faces(rest, np.arange(len(self.tris)))
+        self.sum0 = np.asarray(normals_of.matrix @ self.face0, dtype=np.float64)
+        self.unit0 = _unit(self.sum0)
+
+    def _faces(self, points: np.ndarray, tris: np.ndarray) -> np.ndarray:
+        p = points[self.tris[tris]]
+        n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+    def __call__(self, delta: np.ndarray) -> np.ndarray:
+        """(V, 3) float32 normal deltas for a (V, 3) cm position delta."""
+        out = np.zeros(delta.shape, dtype=np.float32)
+        moved = gltf.nonzero_rows(delta)
+        if not moved.any():
+            return out
+        t = self.tris
+        tris = np.flatnonzero(moved[t[:, 0]] | moved[t[:, 1]] | moved[t[:, 2]])
+        change = self._faces(self.rest + delta, tris) - self.face0[tris]
+        sub = self.incidence[:, tris]
+        rows = np.unique(sub.indices)
+        summed = self.sum0[rows] + np.asarray(sub @ change)[rows]
+        out[rows] = _unit(summed) - self.unit0[rows]
+        return out
+
+
 def _unit(n: np.ndarray) -> np.ndarray:
     """(V, 3) float32 unit normals; a vertex no face touches gets +z (glTF wants every normal unit length)."""
-    n = np.asarray(n, dtype=np.float32).copy()
-    length = np.linalg.norm(n, axis=1)
-    n[length < 0.5] = (0.0, 0.0, 1.0)
-    return n
+    n = np.asarray(n, dtype=np.float64)
+    length = np.sqrt(np.einsum("ij,ij->i", n, n))
+    out = np.divide(n, length[:, None], out=np.zeros_like(n), where=length[:, None] > 1e-12).astype(np.float32)
+    out[length <= 1e-12] = (0.0, 0.0, 1.0)
+    return out
 
 
 def _canonical_quaternions(q: np.ndarray) -> np.ndarray:

@@ -122,9 +122,9 @@ class MorphRig:
                     self._columns.append(c)
         self._index = {t.name: i for i, t in enumerate(self.targets)}
         self._W = np.stack(self._columns, axis=1) if self._columns else np.zeros((len(rig.actuators), 0))
-        dense = matrix.toarray().astype(np.float64) if matrix.shape[1] else np.zeros((0, 0))
-        #: Gram matrix of the operator's columns: |A (c1 - c2)|^2 = (c1 - c2)^T G (c1 - c2).
-        self._gram = dense.T @ dense if dense.size else np.zeros((len(rig.actuators),) * 2)
+        m64 = matrix.astype(np.float64)
+        #: (K, K) Gram matrix of the operator's columns: |A (c1 - c2)|^2 = (c1 - c2)^T G (c1 - c2).
+        self._gram = np.asarray((m64.T @ m64).todense())
 
     @property
     def target_names(self) -> list[str]:
@@ -204,7 +204,8 @@ class MorphRig:
         if j_levels == 0:
             cand_j[:] = 0
         used = cand_w > 1e-7
-        pairs = sorted({(int(a), int(b)) for a, b in zip(cand_n[used], cand_j[used])})
+        codes = np.unique(cand_n[used] * (j_levels + 2) + cand_j[used])
+        pairs = [(int(c) // (j_levels + 2), int(c) % (j_levels + 2)) for c in codes]
         if not n_levels:
             pairs = sorted(set(pairs) | {(0, 0)})
         else:
@@ -234,8 +235,10 @@ class MorphRig:
 
         J = np.zeros((V, 4), dtype=np.int64)
         Wt = np.zeros((V, 4), dtype=np.float64)
-        lookup = np.vectorize(lambda a, b: index.get((int(a), int(b)), 0), otypes=[np.int64])
-        J[:] = lookup(cand_n, cand_j)
+        table = np.zeros((n_levels + 2, j_levels + 2), dtype=np.int64)
+        for (i, j), k in index.items():
+            table[i, j] = k
+        J[:] = table[cand_n, cand_j]
         Wt[:] = np.where(used, cand_w, 0.0)
         on_eye = eye_of >= 0
         J[on_eye] = 0

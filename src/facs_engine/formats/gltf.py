@@ -134,9 +134,12 @@ class _Builder:
     def delta_accessor(self, delta: np.ndarray) -> int:
         """A VEC3 float morph-target accessor: no buffer view if all zero, sparse when smaller, else dense."""
         d = np.ascontiguousarray(delta, dtype=np.float32)
-        nz = np.flatnonzero(np.any(d != 0.0, axis=1)).astype(np.uint32)
+        nz = np.flatnonzero(nonzero_rows(d)).astype(np.uint32)
         acc = {"componentType": FLOAT, "count": int(len(d)), "type": "VEC3"}
-        acc.update(_bounds(d))
+        bounds = _bounds(d[nz])
+        if len(nz) < len(d):  # the untouched vertices' zeros count too
+            bounds = {"min": [min(x, 0.0) for x in bounds["min"]], "max": [max(x, 0.0) for x in bounds["max"]]}
+        acc.update(bounds)
         if len(nz) and len(nz) * 16 < len(d) * 12:
             acc["sparse"] = {
                 "count": int(len(nz)),
@@ -153,6 +156,12 @@ class _Builder:
 
     def binary(self) -> bytes:
         return b"".join(self.chunks) + b"\0" * ((-self.length) % 4)
+
+
+def nonzero_rows(a: np.ndarray) -> np.ndarray:
+    """(N,) bool: rows of (N, 3) ``a`` with a non-zero entry (column by column: numpy's any(axis=1)
+    over three columns is several times slower)."""
+    return (a[:, 0] != 0) | (a[:, 1] != 0) | (a[:, 2] != 0)
 
 
 def _bounds(a: np.ndarray) -> dict:
