@@ -163,8 +163,9 @@ def test_blender_imports_shape_keys_and_plays_the_engines_frames(lib, tmp_path):
     frames = engine_frames(lib, "smile")
     keys = [0, 6, 12, len(frames) - 1]
     npz = tmp_path / "blender.npz"
-    run = subprocess.run([sys.executable, str(TOOLS / "blender_eval.py"), str(out), str(npz), "24", *map(str, keys)],
-                         capture_output=True, text=True, timeout=600)
+    shot = tmp_path / "blender_smile.png"  # docs/gallery/blender_smile.png is this picture
+    run = subprocess.run([sys.executable, str(TOOLS / "blender_eval.py"), str(out), str(npz), "24", *map(str, keys), "--shot", str(shot)],
+                         capture_output=True, text=True, timeout=900)
     assert run.returncode == 0, run.stderr[-3000:]
     got = np.load(npz)
     doc, _ = read_glb(out)
@@ -175,3 +176,8 @@ def test_blender_imports_shape_keys_and_plays_the_engines_frames(lib, tmp_path):
     # Blender frame k is glTF time k / fps, the engine's frame k.
     worst = max(np.linalg.norm(got[f"frame_{k}"] * 100 - frames[k].vertices[index], axis=1).max() for k in keys)
     assert worst <= 0.01, worst
+    # The render shows the head: skin-coloured pixels (red > green > blue) in the middle of the picture.
+    img = got["shot"]  # (H, W, 3) 0..1 as Blender read the PNG back
+    middle = img[img.shape[0] // 3 : 2 * img.shape[0] // 3, img.shape[1] // 3 : 2 * img.shape[1] // 3]
+    skin = (middle[..., 0] > middle[..., 1] + 0.04) & (middle[..., 1] > middle[..., 2])
+    assert skin.mean() > 0.5
