@@ -181,3 +181,21 @@ def test_blender_imports_shape_keys_and_plays_the_engines_frames(lib, tmp_path):
     middle = img[img.shape[0] // 3 : 2 * img.shape[0] // 3, img.shape[1] // 3 : 2 * img.shape[1] // 3]
     skin = (middle[..., 0] > middle[..., 1] + 0.04) & (middle[..., 1] > middle[..., 2])
     assert skin.mean() > 0.5
+
+
+def test_a_face_without_neck_exports_and_plays(tiny_library, tmp_path):
+    """The tiny face (jaw, one eye, no neck; only its own library): joints and targets still match."""
+    from facs_engine.rig import Rig
+
+    out = tmp_path / "wave.glb"
+    render("wave", "gltf", out, face="tiny", library=tiny_library, progress=False, options={"units": "cm"})
+    doc, data = read_glb(out)
+    assert not any(n["name"].startswith("neck") for n in doc["nodes"])
+    rig = Rig(tiny_library.face("tiny"), tiny_library.action_units())
+    t = resolve_target("wave", tiny_library)
+    frames = list(Scheduler(rig, tiny_library).frames(t.states, t.fps))
+    worst = max(np.abs(evaluate(doc, data, k) - f.vertices).max() for k, f in enumerate(frames))
+    assert worst <= 1e-3
+    # Most AU targets touch a part of the head: their deltas are sparse accessors.
+    prim = doc["meshes"][0]["primitives"][0]
+    assert any("sparse" in doc["accessors"][t["POSITION"]] for t in prim["targets"])
