@@ -3,8 +3,9 @@
     python benchmarks/gltf.py [--frames 240] [--levels 2] [--repeats 3]
 
 1. The shipped ``smile`` timeline as a .glb end to end: the CLI in a fresh process
-   (``python -m facs_engine render smile --backend gltf``; goal < 1 s), and ``facs_engine.render`` in
-   this process (library loaded, rig compiled, frames posed, file written).
+   (``python -m facs_engine render smile --backend gltf``; goal < 1 s), the same with the ``obj`` back
+   end (the start-up and posing every back end pays), and ``facs_engine.render`` in this process
+   (library loaded: rig compiled, frames posed, file written).
 2. The default face refined everywhere (``refine_face``, LEVELS corner-cutting levels in rows and
    columns: ~100k skin points at 2 row levels and 3 column levels), ``smile`` re-timed to FRAMES frames:
    the rig compile, then the export alone (posing every frame + morph/joint extraction + writing;
@@ -50,11 +51,14 @@ def main() -> None:
 
     cli = [sys.executable, "-m", "facs_engine", "render", "smile", "--backend", "gltf", "--out", str(tmp / "smile.glb")]
     t_cli = best(lambda: subprocess.run(cli, check=True, capture_output=True), args.repeats)
+    obj = [sys.executable, "-m", "facs_engine", "render", "smile", "--backend", "obj", "--out", str(tmp / "obj")]
+    t_obj = best(lambda: subprocess.run(obj, check=True, capture_output=True), args.repeats)
     lib = load_library()
     t_api = best(lambda: render("smile", "gltf", tmp / "smile.glb", library=lib, progress=False), args.repeats)
     size = (tmp / "smile.glb").stat().st_size
     print(f"smile.glb ({size / 1e6:.2f} MB): CLI end to end {t_cli:.3f} s (goal < 1 s, {t_cli / 1.0:.2f} of it); "
-          f"render() with the library loaded {t_api:.3f} s")
+          f"render() with the library loaded {t_api:.3f} s; the same CLI with the obj back end {t_obj:.3f} s "
+          f"(gltf / obj: {t_cli / t_obj:.2f})")
 
     face = lib.face()
     n, m = len(face.lattice.rows), len(face.lattice.rows[0])
