@@ -69,6 +69,7 @@ class GltfBackend(Backend):
         if error is not None or not self._states:
             return
         doc, data = gltf.build(self.scene())
+        self.path.parent.mkdir(parents=True, exist_ok=True)  # only now: a failed run creates nothing
         if self.options.format == "glb":
             write_atomic(self.path, gltf.glb_bytes(doc, data))
         else:
@@ -84,9 +85,7 @@ class GltfBackend(Backend):
         if out.suffix.lower() in (".glb", ".gltf"):
             if out.suffix.lower() != suffix:
                 raise FacsError(f"backend gltf: --out {out} does not end in {suffix} (format={self.options.format})")
-            out.parent.mkdir(parents=True, exist_ok=True)
             return out
-        out.mkdir(parents=True, exist_ok=True)
         return out / f"{name}{suffix}"
 
     def scene(self) -> gltf.Scene:
@@ -235,11 +234,9 @@ def _unit(n: np.ndarray) -> np.ndarray:
 
 def _canonical_quaternions(q: np.ndarray) -> np.ndarray:
     """(F, 4) quaternions with consecutive keys in the same hemisphere (LINEAR interpolation takes the short way)."""
-    q = q.copy()
-    for f in range(1, len(q)):
-        if np.dot(q[f], q[f - 1]) < 0:
-            q[f] = -q[f]
-    return q
+    # Flipping key f flips its dot product with key f + 1 too, so the signs accumulate.
+    flips = np.cumprod(np.r_[1.0, np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0)])
+    return q * flips[:, None]
 
 
 @hookimpl
