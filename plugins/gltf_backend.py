@@ -12,7 +12,9 @@
   ``au_library/mappings/arkit52.yaml``, each the sum of its AUs' targets; shapes without an AU are
   zero targets; per-frame weights are the least-squares fit of the AU weights).
 
-What the morph targets and joints hold, and where they differ from the engine: ``facs_engine.morphs``.
+Frames where the engine clamps or turns a lid get *effective* weights fitted to the engine's pose.
+What the morph targets and joints hold, and where they differ from the engine: ``facs_engine.morphs``,
+``docs/gltf.md``.
 Files are written atomically: a failed run leaves nothing new on disk.
 """
 
@@ -60,10 +62,11 @@ class GltfBackend(Backend):
             raise FacsError("backend gltf: the sequence carries no rig (SequenceInfo.rig) to export")
         self.info = info
         self.path = self._target_path(info.name)
-        self._states: list[tuple[dict[str, float], dict[str, float]]] = []
+        #: per frame: AU intensities, motion channels, the engine's clamped coefficients (K,)
+        self._states: list[tuple[dict[str, float], dict[str, float], np.ndarray]] = []
 
     def frame(self, frame: Frame) -> None:
-        self._states.append((dict(frame.intensities), dict(frame.rotations)))
+        self._states.append((dict(frame.intensities), dict(frame.rotations), np.asarray(frame.coefficients)))
 
     def finish(self, error: BaseException | None) -> None:
         if error is not None or not self._states:
@@ -110,7 +113,7 @@ class GltfBackend(Backend):
         for name, d in zip(names, deltas):
             targets.append(gltf.Target(name, (d * s).astype(np.float32), normal_deltas(d)))
 
-        poses = [mr.joint_pose(rot) for _, rot in self._states]
+        poses = [mr.joint_pose(rot) for _, rot, _ in self._states]
         mode = opts.mode if opts.mode != "auto" else ("animation" if len(self._states) > 1 else "pose")
         shown = poses[-1] if mode == "pose" else mr.joint_pose({})
         nodes = []
@@ -143,7 +146,7 @@ class GltfBackend(Backend):
 
     def _targets_and_weights(self, mr: MorphRig) -> tuple[list[str], list[np.ndarray], np.ndarray]:
         """Target names, (V, 3) cm deltas and (F, M) per-frame weights for the chosen naming."""
-        au_w = np.stack([mr.effective_weights(mr.weights(i)) for i, _ in self._states])
+        au_w = np.stack([mr.effective_weights(mr.weights(i), c) for i, _, c in self._states])
         au_deltas = np.stack([t.delta for t in mr.targets]) if mr.targets else np.zeros((0,) + mr.rig.mesh.rest.shape)
         if self.options.names == "facs":
             return mr.target_names, list(au_deltas), au_w

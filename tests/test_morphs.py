@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from facs_engine.api import load_library, load_rig
+from facs_engine.api import load_library, load_rig, resolve_target
 from facs_engine.intensity import AURef
 from facs_engine.morphs import MorphRig, max_error
 
@@ -83,5 +83,16 @@ def test_shipped_expressions_error_table(setup):
     lib, rig, mr = setup
     errors = {name: max_error(mr, lib.expression_aus(name)) for name in lib.expressions}
     assert errors["neutral"] < 1e-5
-    assert max(errors.values()) < 0.6, errors  # pain: AU7 + AU43 with a clamped lid (0.44 cm today)
+    # Fitted weights: yawn (AU43 + AU27) 0.074 cm, pain (AU7 + AU43, clamped lid) 0.040; 0.44 unfitted.
+    assert max(errors.values()) < 0.1, errors
+    assert max_error(mr, lib.expression_aus("pain"), effective=False) > 0.3
     assert sum(e <= 0.01 for e in errors.values()) >= 10, errors
+
+
+def test_fitted_weights_follow_the_lid_at_partial_intensity(setup):
+    """The lid turns on an arc, its target is the chord at full intensity: a blink's middle frames
+    need the fit (0.09 cm with the plain weights)."""
+    lib, rig, mr = setup
+    states = resolve_target("blink", lib).states
+    assert max(max_error(mr, s, effective=False) for s in states) > 0.05
+    assert max(max_error(mr, s) for s in states) < 0.005

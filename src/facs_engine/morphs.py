@@ -16,9 +16,10 @@ A point both on the jaw and below the neck pivot blends the four (neck level, ja
 (w_neck, w_jaw): the jaw levels are children of each neck level, as the engine turns the jaw first.
 
 Where summing morph weights is not the engine: (1) summed coefficients are clamped to [-1, d];
-:meth:`MorphRig.effective_weights` then solves for the weights whose linear displacement is closest to
-the clamped one; (2) the eyelid actuator depends on the current lid positions, so combinations of lid
-AUs (AU7 + AU43, AU6 + AU45 ...) differ from the baked sum. ``max_error`` measures both.
+(2) the eyelid actuator turns the lid about the eyeball (an arc, by an angle that depends on the
+current lid positions), so partial intensities and combinations of lid AUs differ from the baked
+targets. For such frames :meth:`MorphRig.effective_weights` fits the weights to the engine's own
+pose (least squares over the skin). ``max_error`` measures what remains.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from .intensity import AURef, parse_au_ref
 from .rig import Rig
@@ -122,9 +124,20 @@ class MorphRig:
                     self._columns.append(c)
         self._index = {t.name: i for i, t in enumerate(self.targets)}
         self._W = np.stack(self._columns, axis=1) if self._columns else np.zeros((len(rig.actuators), 0))
-        m64 = matrix.astype(np.float64)
-        #: (K, K) Gram matrix of the operator's columns: |A (c1 - c2)|^2 = (c1 - c2)^T G (c1 - c2).
-        self._gram = np.asarray((m64.T @ m64).todense())
+        self._nonlinear_mask = nonlinear
+        # The skin part of every target as a sparse (3 Vs, M) matrix, and its Gram matrix, for the fit.
+        rows, cols, vals = [], [], []
+        for i, t in enumerate(self.targets):
+            flat = t.delta[:Vs].ravel()
+            nz = np.flatnonzero(flat)
+            rows.append(nz)
+            cols.append(np.full(len(nz), i))
+            vals.append(flat[nz].astype(np.float64))
+        cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt)  # noqa: E731
+        self._T = sp.csr_matrix((cat(vals, np.float64), (cat(rows, np.int64), cat(cols, np.int64))), shape=(3 * Vs, len(self.targets)))
+        self._Tt = self._T.T.tocsr()
+        self._gram = np.asarray((self._Tt @ self._T).todense())
+        self._eps = 1e-6 * float(np.trace(self._gram)) / max(len(self._gram), 1) if len(self._gram) else 0.0
 
     @property
     def target_names(self) -> list[str]:
@@ -141,21 +154,24 @@ class MorphRig:
                     w[i] += v
         return w
 
-    def effective_weights(self, weights: np.ndarray) -> np.ndarray:
-        """(M,) weights whose linear displacement best matches the engine's clamped one.
+    def effective_weights(self, weights: np.ndarray, coefficients: np.ndarray | None = None) -> np.ndarray:
+        """(M,) weights whose morph best matches the engine's pose before its rotations.
 
-        Unchanged where no summed coefficient leaves [-1, d]. Otherwise the least-squares solution of
-        min |A (W u' - clamp(W u))|^2 + eps |u' - u|^2 (A: the operator, W: the targets' c weights);
-        the small eps term keeps weights that the clamp does not involve as they were.
+        Unchanged where the engine is linear (no summed coefficient clamped, no eyelid actuator active).
+        Otherwise the least-squares solution of min |T u' - d|^2 + eps |u' - u|^2 over the skin, with
+        ``d`` the engine's muscle + lid displacement at its clamped ``coefficients`` (default: those of
+        ``weights``) and T the targets; the eps term keeps weights the fit does not need as they were,
+        and gives back ``u`` exactly when the pose is a sum of targets.
         """
+        rig = self.rig
         raw = self._W @ weights
-        clamped = np.clip(raw, self.rig.lower, self.rig.upper)
-        if np.allclose(raw, clamped, atol=1e-9):
+        c = np.clip(raw, rig.lower, rig.upper) if coefficients is None else np.asarray(coefficients, dtype=np.float64)
+        if np.allclose(raw, c, atol=1e-6) and not np.any(c[self._nonlinear_mask]):
             return weights
-        H = self._W.T @ self._gram @ self._W
-        eps = 1e-6 * max(float(np.trace(H)) / max(len(H), 1), 1e-12)
-        rhs = self._W.T @ self._gram @ clamped + eps * weights
-        return np.linalg.solve(H + eps * np.eye(len(H)), rhs)
+        Vs = rig.mesh.n_skin
+        d = (rig.deform(c.astype(np.float32))[:Vs].astype(np.float64) - rig.mesh.rest[:Vs]).ravel()
+        rhs = self._Tt @ d + self._eps * weights
+        return np.linalg.solve(self._gram + self._eps * np.eye(len(self._gram)), rhs)
 
     def morphed(self, weights: np.ndarray) -> np.ndarray:
         """(V, 3) float64 rest + sum of weighted targets, cm."""
@@ -308,11 +324,12 @@ class MorphRig:
         ibm[:, :3, 3] = -np.array([j.bind for j in self.joints])
         return glob @ ibm
 
-    def evaluate(self, intensities: dict, rotations: dict[str, float], effective: bool = True) -> np.ndarray:
-        """(V, 3) float64 cm: what a glTF client shows for these intensities and motion channels."""
+    def evaluate(self, intensities: dict, rotations: dict[str, float], effective: bool = True, coefficients=None) -> np.ndarray:
+        """(V, 3) float64 cm: what a glTF client shows for these intensities and motion channels
+        (``coefficients``: the engine's clamped c of the frame, for the effective weights)."""
         w = self.weights(intensities)
         if effective:
-            w = self.effective_weights(w)
+            w = self.effective_weights(w, coefficients)
         return self.skinned(self.morphed(w), self.joint_pose(rotations))
 
 
@@ -339,5 +356,5 @@ def max_error(morph_rig: MorphRig, state: dict, effective: bool = True) -> float
     rig = morph_rig.rig
     c, _, _, rot = rig.solve(state)
     engine = rig.deform(c, rot).astype(np.float64)
-    ours = morph_rig.evaluate(state, rot, effective=effective)
+    ours = morph_rig.evaluate(state, rot, effective=effective, coefficients=c)
     return float(np.linalg.norm(engine - ours, axis=1).max())
