@@ -31,7 +31,7 @@ from facs_engine.errors import FacsError
 from facs_engine.formats import gltf
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.hookspecs import hookimpl
-from facs_engine.morphs import MorphRig
+from facs_engine.morphs import JointPose, MorphRig
 from facs_engine.normals import VertexNormals
 from facs_engine.uv import skin_uv
 
@@ -62,14 +62,23 @@ class GltfBackend(Backend):
             raise FacsError("backend gltf: the sequence carries no rig (SequenceInfo.rig) to export")
         self.info = info
         self.path = self._target_path(info.name)
-        #: per frame: AU intensities, motion channels, the engine's clamped coefficients (K,)
-        self._states: list[tuple[dict[str, float], dict[str, float], np.ndarray]] = []
+        self.morph_rig = MorphRig(info.rig) if self.options.mode != "rest" else None
+        #: per frame: (M,) effective AU-target weights and the joints' pose
+        self._weights: list[np.ndarray] = []
+        self._poses: list[JointPose] = []
 
     def frame(self, frame: Frame) -> None:
-        self._states.append((dict(frame.intensities), dict(frame.rotations), np.asarray(frame.coefficients)))
+        mr = self.morph_rig
+        if mr is None:
+            self._weights.append(np.zeros(0))
+            return
+        still = not any(frame.rotations.values())
+        w = mr.effective_weights(mr.weights(frame.intensities), frame.coefficients, frame.vertices if still else None)
+        self._weights.append(w)
+        self._poses.append(mr.joint_pose(frame.rotations))
 
     def finish(self, error: BaseException | None) -> None:
-        if error is not None or not self._states:
+        if error is not None or not self._weights:
             return
         doc, data = gltf.build(self.scene())
         self.path.parent.mkdir(parents=True, exist_ok=True)  # only now: a failed run creates nothing
@@ -107,14 +116,14 @@ class GltfBackend(Backend):
         if opts.mode == "rest":
             return gltf.Scene(**common)
 
-        mr = MorphRig(info.rig)
+        mr = self.morph_rig
         names, deltas, weights = self._targets_and_weights(mr)
         targets = []
         for name, d in zip(names, deltas):
             targets.append(gltf.Target(name, (d * s).astype(np.float32), normal_deltas(d)))
 
-        poses = [mr.joint_pose(rot) for _, rot, _ in self._states]
-        mode = opts.mode if opts.mode != "auto" else ("animation" if len(self._states) > 1 else "pose")
+        poses = self._poses
+        mode = opts.mode if opts.mode != "auto" else ("animation" if len(poses) > 1 else "pose")
         shown = poses[-1] if mode == "pose" else mr.joint_pose({})
         nodes = []
         for k, j in enumerate(mr.joints):
@@ -123,7 +132,7 @@ class GltfBackend(Backend):
             nodes.append(gltf.Node(j.name, j.parent, shown.translations[k] * s, shown.rotations[k], ibm))
         animation = None
         if mode == "animation":
-            times = np.arange(len(self._states)) / info.fps
+            times = np.arange(len(poses)) / info.fps
             rots = np.stack([p.rotations for p in poses], axis=1)  # (J, F, 4)
             trans = np.stack([p.translations for p in poses], axis=1) * s
             rest_pose = mr.joint_pose({})
@@ -146,7 +155,7 @@ class GltfBackend(Backend):
 
     def _targets_and_weights(self, mr: MorphRig) -> tuple[list[str], list[np.ndarray], np.ndarray]:
         """Target names, (V, 3) cm deltas and (F, M) per-frame weights for the chosen naming."""
-        au_w = np.stack([mr.effective_weights(mr.weights(i), c) for i, _, c in self._states])
+        au_w = np.stack(self._weights)
         au_deltas = np.stack([t.delta for t in mr.targets]) if mr.targets else np.zeros((0,) + mr.rig.mesh.rest.shape)
         if self.options.names == "facs":
             return mr.target_names, list(au_deltas), au_w
@@ -199,7 +208,7 @@ class _NormalDeltas:
     def __init__(self, normals_of: VertexNormals, rest: np.ndarray):
         self.tris = normals_of.triangles
         self.rest = rest
-        self.incidence = normals_of.matrix.tocsc()  # (V, T): column slices per target
+        self.by_triangle = normals_of.matrix.T.tocsr()  # (T, V): row slices per target are cheap
         self.face0 = self._faces(rest, np.arange(len(self.tris)))
         self.sum0 = np.asarray(normals_of.matrix @ self.face0, dtype=np.float64)
         self.unit0 = _unit(self.sum0)
@@ -219,9 +228,9 @@ class _NormalDeltas:
         t = self.tris
         tris = np.flatnonzero(moved[t[:, 0]] | moved[t[:, 1]] | moved[t[:, 2]])
         change = self._faces(self.rest + delta, tris) - self.face0[tris]
-        sub = self.incidence[:, tris]
+        sub = self.by_triangle[tris]
         rows = np.unique(sub.indices)
-        summed = self.sum0[rows] + np.asarray(sub @ change)[rows]
+        summed = self.sum0[rows] + np.asarray(sub.T @ change)[rows]
         out[rows] = _unit(summed) - self.unit0[rows]
         return out
 

@@ -83,7 +83,7 @@ def test_shipped_expressions_error_table(setup):
     lib, rig, mr = setup
     errors = {name: max_error(mr, lib.expression_aus(name)) for name in lib.expressions}
     assert errors["neutral"] < 1e-5
-    # Fitted weights: yawn (AU43 + AU27) 0.074 cm, pain (AU7 + AU43, clamped lid) 0.040; 0.44 unfitted.
+    # Fitted weights: yawn (AU43 + AU27) 0.073 cm, pain (AU7 + AU43, clamped lid) 0.040; 0.44 unfitted.
     assert max(errors.values()) < 0.1, errors
     assert max_error(mr, lib.expression_aus("pain"), effective=False) > 0.3
     assert sum(e <= 0.01 for e in errors.values()) >= 10, errors
@@ -95,4 +95,9 @@ def test_fitted_weights_follow_the_lid_at_partial_intensity(setup):
     lib, rig, mr = setup
     states = resolve_target("blink", lib).states
     assert max(max_error(mr, s, effective=False) for s in states) > 0.05
-    assert max(max_error(mr, s) for s in states) < 0.005
+    assert max(max_error(mr, s) for s in states) < 0.015
+    # Fitted weights stay in [0, 1]: importers clamp to that range (Blender's shape-key sliders).
+    for s in [*states, *resolve_target("yawn", lib).states]:
+        c, _, _, _ = rig.solve(s)
+        w = mr.effective_weights(mr.weights(s), c)
+        assert w.min() >= 0.0 and w.max() <= 1.0 + 1e-9

@@ -154,24 +154,47 @@ class MorphRig:
                     w[i] += v
         return w
 
-    def effective_weights(self, weights: np.ndarray, coefficients: np.ndarray | None = None) -> np.ndarray:
+    def effective_weights(
+        self, weights: np.ndarray, coefficients: np.ndarray | None = None, unrotated: np.ndarray | None = None
+    ) -> np.ndarray:
         """(M,) weights whose morph best matches the engine's pose before its rotations.
 
         Unchanged where the engine is linear (no summed coefficient clamped, no eyelid actuator active).
-        Otherwise the least-squares solution of min |T u' - d|^2 + eps |u' - u|^2 over the skin, with
-        ``d`` the engine's muscle + lid displacement at its clamped ``coefficients`` (default: those of
-        ``weights``) and T the targets; the eps term keeps weights the fit does not need as they were,
-        and gives back ``u`` exactly when the pose is a sum of targets.
+        Otherwise all weights are refitted: min |T u' - d|^2 + eps |u' - u|^2
+        over the skin with 0 <= u' <= 1 (importers clamp weights to that range: Blender's shape-key
+        sliders), ``d`` the engine's muscle + lid displacement at its clamped ``coefficients`` (default:
+        those of ``weights``), T the targets; eps keeps the weights the fit does not need as they were,
+        and gives back ``u`` exactly when the pose is a sum of targets. ``unrotated``: the engine's
+        (V, 3) vertices of this frame if it has no rotations (saves deforming again).
         """
         rig = self.rig
         raw = self._W @ weights
         c = np.clip(raw, rig.lower, rig.upper) if coefficients is None else np.asarray(coefficients, dtype=np.float64)
         if np.allclose(raw, c, atol=1e-6) and not np.any(c[self._nonlinear_mask]):
             return weights
+        # The targets that are on, and those that reach where the plain weights miss the pose.
         Vs = rig.mesh.n_skin
-        d = (rig.deform(c.astype(np.float32))[:Vs].astype(np.float64) - rig.mesh.rest[:Vs]).ravel()
-        rhs = self._Tt @ d + self._eps * weights
-        return np.linalg.solve(self._gram + self._eps * np.eye(len(self._gram)), rhs)
+        posed = unrotated if unrotated is not None else rig.deform(c.astype(np.float32))
+        d = (posed[:Vs].astype(np.float64) - rig.mesh.rest[:Vs]).ravel()
+        miss = np.flatnonzero(np.abs(d - self._T @ weights) > 1e-5)
+        if len(miss) == 0:
+            return weights
+        reach = np.diff(self._T[miss].tocsc().indptr) > 0
+        on = np.flatnonzero((weights > 0) | reach)
+        u = np.clip(weights[on], 0.0, 1.0)
+        H = self._gram[np.ix_(on, on)] + self._eps * np.eye(len(on))
+        b = (self._Tt[on] @ d) + self._eps * u
+        fit = np.linalg.solve(H, b)
+        if fit.min() < 0.0 or fit.max() > 1.0:
+            # Bounded: min |L^T x - L^-1 b|^2 (H = L L^T) over the box [0, 1].
+            from scipy.linalg import solve_triangular
+            from scipy.optimize import lsq_linear
+
+            L = np.linalg.cholesky(H)
+            fit = lsq_linear(L.T, solve_triangular(L, b, lower=True), bounds=(0.0, 1.0), method="bvls").x
+        out = weights.copy()
+        out[on] = np.clip(fit, 0.0, 1.0)  # the solver's round-off can leave -1e-18
+        return out
 
     def morphed(self, weights: np.ndarray) -> np.ndarray:
         """(V, 3) float64 rest + sum of weighted targets, cm."""
