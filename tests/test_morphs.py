@@ -101,3 +101,21 @@ def test_fitted_weights_follow_the_lid_at_partial_intensity(setup):
         c, _, _, _ = rig.solve(s)
         w = mr.effective_weights(mr.weights(s), c)
         assert w.min() >= 0.0 and w.max() <= 1.0 + 1e-9
+
+
+def test_box_quadratic_matches_scipys_bounded_least_squares():
+    from scipy.optimize import lsq_linear
+
+    from facs_engine.morphs import box_quadratic
+
+    rng = np.random.default_rng(7)
+    for n in (1, 3, 12, 40):
+        for _ in range(20):
+            A = rng.normal(size=(n + 5, n))
+            y = rng.normal(size=n + 5) * 2.0
+            H, b = A.T @ A, A.T @ y
+            ours = box_quadratic(H, b)
+            ref = lsq_linear(A, y, bounds=(0.0, 1.0), method="bvls").x
+            assert ours.min() >= 0.0 and ours.max() <= 1.0
+            cost = lambda x: 0.5 * x @ H @ x - b @ x  # noqa: E731
+            assert cost(ours) <= cost(ref) + 1e-9 * max(1.0, abs(cost(ref)))

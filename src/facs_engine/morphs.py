@@ -184,14 +184,7 @@ class MorphRig:
         u = np.clip(weights[on], 0.0, 1.0)
         H = self._gram[np.ix_(on, on)] + self._eps * np.eye(len(on))
         b = (self._Tt[on] @ d) + self._eps * u
-        fit = np.linalg.solve(H, b)
-        if fit.min() < 0.0 or fit.max() > 1.0:
-            # Bounded: min |L^T x - L^-1 b|^2 (H = L L^T) over the box [0, 1].
-            from scipy.linalg import solve_triangular
-            from scipy.optimize import lsq_linear
-
-            L = np.linalg.cholesky(H)
-            fit = lsq_linear(L.T, solve_triangular(L, b, lower=True), bounds=(0.0, 1.0), method="bvls").x
+        fit = box_quadratic(H, b)
         out = weights.copy()
         out[on] = np.clip(fit, 0.0, 1.0)  # the solver's round-off can leave -1e-18
         return out
@@ -354,6 +347,50 @@ class MorphRig:
         if effective:
             w = self.effective_weights(w, coefficients)
         return self.skinned(self.morphed(w), self.joint_pose(rotations))
+
+
+def box_quadratic(H: np.ndarray, b: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
+    """argmin 0.5 x^T H x - b^T x over 0 <= x <= 1 for a small symmetric positive definite (n, n) H.
+
+    The primal active-set method (Nocedal & Wright, Algorithm 16.3) from the feasible ``start``
+    (default: the clipped unconstrained solution): solve for the free variables, step until a bound
+    blocks (it joins the set), and at a stationary point release the bound with the most negative
+    multiplier; optimal when none is negative. A few small solves per frame, no scipy.optimize import.
+    """
+    n = len(b)
+    x = np.linalg.solve(H, b)
+    if x.min() >= 0.0 and x.max() <= 1.0:
+        return x
+    x = np.clip(x if start is None else start, 0.0, 1.0)
+    bound = (x <= 0.0) | (x >= 1.0)
+    tol = 1e-12 * max(1.0, float(np.abs(b).max()))
+    for _ in range(10 * n + 10):
+        free = ~bound
+        y = x.copy()
+        if free.any():
+            y[free] = np.linalg.solve(H[np.ix_(free, free)], b[free] - H[np.ix_(free, bound)] @ x[bound])
+        p = y - x
+        if np.abs(p).max() <= 1e-14:
+            g = H @ x - b
+            mult = np.where(x <= 0.0, g, -g)  # >= 0 at the optimum for every bound variable
+            mult[free] = np.inf
+            k = int(np.argmin(mult))
+            if mult[k] >= -tol:
+                return x
+            bound[k] = False
+            continue
+        # Longest step along p that stays in the box; the first variable to reach a bound blocks.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            room = np.where(p < 0, -x / p, np.where(p > 0, (1.0 - x) / p, np.inf))
+        room[bound] = np.inf
+        k = int(np.argmin(room))
+        if room[k] >= 1.0:
+            x = y
+        else:
+            x = np.clip(x + room[k] * p, 0.0, 1.0)
+            x[k] = 0.0 if p[k] < 0 else 1.0
+            bound[k] = True
+    return x
 
 
 def quaternion(axis: np.ndarray, angle: float) -> np.ndarray:
