@@ -160,7 +160,8 @@ class MorphRig:
         """(M,) weights whose morph best matches the engine's pose before its rotations.
 
         Unchanged where the engine is linear (no summed coefficient clamped, no eyelid actuator active).
-        Otherwise all weights are refitted: min |T u' - d|^2 + eps |u' - u|^2
+        Otherwise the weights of the targets that are on or reach the missed vertices are refitted:
+        min |T u' - d|^2 + eps |u' - u|^2
         over the skin with 0 <= u' <= 1 (importers clamp weights to that range: Blender's shape-key
         sliders), ``d`` the engine's muscle + lid displacement at its clamped ``coefficients`` (default:
         those of ``weights``), T the targets; eps keeps the weights the fit does not need as they were,
