@@ -64,6 +64,16 @@ class ShapeMapping(BaseModel):
         """shape -> {AURef: weight}."""
         return {s: {parse_au_ref(k)[0]: w for k, w in aus.items()} for s, aus in self.mapping.items()}
 
+    @property
+    def shapes(self) -> dict[str, dict[AURef, float]]:
+        """The mapped shapes as :meth:`weights` (what an exporter names its targets after)."""
+        return self.weights()
+
+    @property
+    def names(self) -> list[str]:
+        """Every shape name, mapped or not, sorted (an export writes a target for each)."""
+        return sorted([*self.mapping, *self.unmapped])
+
 
 def mapping_path(name: str) -> Path:
     from .library import shipped_library_path
