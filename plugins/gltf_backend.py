@@ -111,8 +111,10 @@ class GltfBackend(Backend):
         normal_deltas = _NormalDeltas(normals_of, rest)
         prims, materials = _primitives(mesh)
         extras = {"face": info.face, "fps": info.fps, "units": opts.units, "source": "facs-engine"}
+        uv = np.zeros((len(rest), 2), dtype=np.float32)  # eyes and teeth: (0, 0), unused by their materials
+        uv[: mesh.skin.n_vertices] = skin_uv(mesh)
         common = dict(name=info.name, positions=rest * s, normals=rest_normals, primitives=prims,
-                      materials=materials, uv=skin_uv(mesh), extras=extras)
+                      materials=materials, uv=uv, extras=extras)
         if opts.mode == "rest":
             return gltf.Scene(**common)
 
