@@ -108,3 +108,16 @@ def test_smile_timeline_is_the_papers_fig5(lib):
     frames = plan(tl, lib)
     assert len(frames) == 24
     assert frames[-1] == lib.expression_aus("happiness")
+
+
+@pytest.mark.slow
+def test_the_design_check_script_passes():
+    """au_library/faces/check_default.py (the engine's own poses: flips, crossings, eyes, teeth, landmarks)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "au_library" / "faces" / "check_default.py"
+    run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
+    assert "ALL OK" in run.stdout

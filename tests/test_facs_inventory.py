@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from facs_engine.api import load_library, load_rig
+from facs_engine.intersect import self_intersections, sphere_clearance
 
 UPPER_FACE = [1, 2, 4, 5, 6, 7, 41, 42, 43, 44, 45, 46]
 LOWER_FACE = [9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 22, 23, 24, 25, 26, 27, 28]
@@ -284,68 +285,6 @@ def test_au61_to_au64_turn_the_eyes(rig, aus, axis, sign):
 
 
 # -- geometry: self-intersection, eyeballs, symmetry ------------------------------------------------
-def _seg_hits_tri(O, D, P0, P1, P2, eps=1e-9):
-    """Does segment O..O+D cross triangle P0P1P2? (Moller-Trumbore, vectorised, rows paired.)"""
-    e1, e2 = P1 - P0, P2 - P0
-    pv = np.cross(D, e2)
-    det = np.einsum("ij,ij->i", e1, pv)
-    good = np.abs(det) > 1e-14
-    inv = np.where(good, 1.0 / np.where(good, det, 1.0), 0.0)
-    tv = O - P0
-    u = np.einsum("ij,ij->i", tv, pv) * inv
-    qv = np.cross(tv, e1)
-    v = np.einsum("ij,ij->i", D, qv) * inv
-    t = np.einsum("ij,ij->i", e2, qv) * inv
-    return good & (u >= -eps) & (v >= -eps) & (u + v <= 1 + eps) & (t >= -eps) & (t <= 1 + eps)
-
-
-def candidate_pairs(V: np.ndarray, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Triangle pairs whose bounding boxes overlap and that share no vertex (uniform-grid broad phase)."""
-    Q = V[T]
-    lo, hi = Q.min(1), Q.max(1)
-    cell = 1.5 * float(np.median(np.linalg.norm(Q[:, 1] - Q[:, 0], axis=1)))
-    a = np.floor(lo / cell).astype(np.int64)
-    n = np.floor(hi / cell).astype(np.int64) - a + 1
-    cnt = n.prod(1)
-    tri = np.repeat(np.arange(len(T)), cnt)
-    k = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-    nr = n[tri]
-    ix = a[tri, 0] + k % nr[:, 0]
-    iy = a[tri, 1] + (k // nr[:, 0]) % nr[:, 1]
-    iz = a[tri, 2] + k // (nr[:, 0] * nr[:, 1])
-    key = ((ix + 4096) << 42) | ((iy + 4096) << 21) | (iz + 4096)
-    order = np.argsort(key, kind="stable")
-    key, tri = key[order], tri[order]
-    start = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    end = np.r_[start[1:], len(key)]
-    i = np.arange(len(key))
-    c = np.repeat(end, end - start) - i - 1  # later members of the same cell
-    ii = np.repeat(i, c)
-    jj = ii + 1 + (np.arange(c.sum()) - np.repeat(np.cumsum(c) - c, c))
-    A, B = np.minimum(tri[ii], tri[jj]), np.maximum(tri[ii], tri[jj])
-    pk = np.unique(A * len(T) + B)
-    A, B = pk // len(T), pk % len(T)
-    keep = A != B
-    A, B = A[keep], B[keep]
-    overlap = np.all((lo[A] <= hi[B]) & (lo[B] <= hi[A]), axis=1)
-    A, B = A[overlap], B[overlap]
-    shared = (T[A][:, :, None] == T[B][:, None, :]).any((1, 2))
-    return A[~shared], B[~shared]
-
-
-def self_intersections(V: np.ndarray, T: np.ndarray) -> np.ndarray:
-    """(k, 2) pairs of triangles that share no vertex and intersect (an edge of one crosses the other)."""
-    V = np.asarray(V, dtype=np.float64)
-    A, B = candidate_pairs(V, T)
-    hit = np.zeros(len(A), dtype=bool)
-    for X, Y in ((A, B), (B, A)):
-        P0, P1, P2 = (V[T[Y, k]] for k in range(3))
-        for e in range(3):
-            O = V[T[X, e]]
-            hit |= _seg_hits_tri(O, V[T[X, (e + 1) % 3]] - O, P0, P1, P2)
-    return np.stack([A[hit], B[hit]], 1)
-
-
 def test_the_intersection_test_finds_a_crossing(rig):
     v = rig.rest[: rig.mesh.n_skin].astype(np.float64).copy()
     T = rig.mesh.skin.triangles
@@ -374,15 +313,8 @@ def _eyeballs(rig, v):
 
 def _eye_clearance(rig, v):
     """Smallest distance of the skin (vertices and points on its triangles) outside an eyeball, cm."""
-    skin = v[: rig.mesh.n_skin].astype(np.float64)
-    Q = skin[rig.mesh.skin.triangles]
-    best = np.inf
-    for c, r in _eyeballs(rig, v):
-        near = np.linalg.norm(Q.mean(1) - c, axis=1) < r + 1.0
-        q = Q[near]
-        for w in ((1, 0, 0), (0.5, 0.5, 0), (0.5, 0, 0.5), (0, 0.5, 0.5), (1 / 3, 1 / 3, 1 / 3)):
-            best = min(best, float((np.linalg.norm(np.einsum("k,tkj->tj", np.array(w), q) - c, axis=1) - r).min()))
-    return best
+    skin = v[: rig.mesh.n_skin]
+    return min(sphere_clearance(skin, rig.mesh.skin.triangles, c, r) for c, r in _eyeballs(rig, v))
 
 
 POSES = [f"AU{n}" for n in INVENTORY] + [f"expr:{e}" for e in EMOTIONS] + [
