@@ -3,6 +3,6 @@ au: 4
 name: Brow Lowerer
 description: "Corrugator supercilii, depressor supercilii and procerus: lower the brows and draw them together."
 muscles:
-  corrugator_supercilii: -0.25
-  depressor_supercilii: -0.25
-  procerus: -0.2
+  corrugator_supercilii: -0.35
+  depressor_supercilii: -0.28
+  procerus: -0.3

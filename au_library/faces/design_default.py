@@ -254,12 +254,14 @@ def row_heights(thetas: np.ndarray) -> np.ndarray:
 #            thickness of the shell outside the eyeball, cm). None = the margin's angle.
 EYE_SHELL = [
     ("lid_sulcus", 70.0, 0.62), ("lid_upper", 52.0, 0.36), ("lid_pretarsal", "mu+13", 0.17),
-    ("lid_margin_upper", "mu", 0.07),
+    # the upper margin sits a little further off the globe than the lower one, so a closed upper lid
+    # lies just in front of the lower margin and hides the globe completely (no slit of sclera)
+    ("lid_margin_upper", "mu", 0.11),
     # the socket rows lie well off the globe (they are hidden), so a closing lid that turns them
     # about the eye centre keeps every chord between them outside the eyeball
     ("socket_u1", 56.0, 0.16), ("socket_u2", 112.0, 0.45), ("socket_back", 180.0, 0.7),
     ("socket_l2", -115.0, 0.45), ("socket_l1", -58.0, 0.16),
-    ("lid_margin_lower", "ml", 0.07), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
+    ("lid_margin_lower", "ml", 0.06), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
 ]
 
 
@@ -525,7 +527,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
     mus["orbicularis_oculi_palpebral"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
-        "params": {"lid": "upper", **lid_common, "mode": "aperture", "fraction": 1.0,
+        "params": {"lid": "upper", **lid_common, "gap": 0.008, "mode": "aperture", "fraction": 1.0,
                    "row_weights": [0.08, 0.3, 0.62, 1.0, 1.0, 1.0, 0.85, 0.5]}}
     # AU9: levator labii superioris alaeque nasi, from the frontal process of the maxilla beside the
     # nasal root down to the nose wing and the upper lip beside it; nasalis bulges the side of the
@@ -586,10 +588,10 @@ def muscles(P: np.ndarray) -> dict:
         "block": lips, "params": {"semi_axes": [3.8, 1.9, 2.5], "gain": [0.28, 0.55, 0.0], "push": [0.0, 0.0, -0.05]}}
     mus["orbicularis_oris_marginalis"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 1.0, "radius": 3.0,
-        "block": lips, "params": {"semi_axes": [3.1, 1.25, 1.4], "gain": [0.08, 0.6, 0.0], "push": [0.0, 0.0, -0.38]}}
+        "block": lips, "params": {"semi_axes": [4.0, 2.0, 1.4], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
     mus["incisivii"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
-        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.6, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
+        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
     for v in mus.values():
         v.setdefault("side", "bilateral")
     return mus

@@ -1,0 +1,204 @@
+"""Fidelity of the default face at intensity E: each AU shows the FACS manual's appearance changes.
+
+Magnitudes are fractions of the inter-ocular distance IOD (the distance between the pupils' lid
+landmarks, left and right, about 6.3 cm), as face-analysis work states them, so a detector or a coder
+sees them on a face of any size. These are floors (issue 9, item 4): do not loosen them to pass.
+The image tests (marked gl) count the pixels of each material in a front render where geometry
+alone cannot say what a viewer sees (closed lids, the red of the lips, the teeth).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from facs_engine.api import load_library, load_rig
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return load_library()
+
+
+@pytest.fixture(scope="module")
+def rig(lib):
+    return load_rig(library=lib)
+
+
+@pytest.fixture(scope="module")
+def iod(rig):
+    return float(np.linalg.norm(rig.landmark(rig.rest, "upper_lid_centre.L") - rig.landmark(rig.rest, "upper_lid_centre.R")))
+
+
+_poses: dict = {}
+
+
+def posed(rig, aus):
+    if aus not in _poses:
+        _poses[aus] = rig.pose(aus).vertices.astype(np.float64) if aus else rig.rest.astype(np.float64)
+    return _poses[aus]
+
+
+def move(rig, aus, name):
+    """Motion of a landmark from rest, cm (x toward the face's left, y up, z forward)."""
+    return rig.landmark(posed(rig, aus), name) - rig.landmark(rig.rest, name)
+
+
+def mouth_width(rig, aus=None):
+    v = posed(rig, aus)
+    return float(rig.landmark(v, "mouth_corner.L")[0] - rig.landmark(v, "mouth_corner.R")[0])
+
+
+def margin_gaps(rig, aus=None):
+    """(x, gap) of the lip margins in each mouth column on the left: x of the column, vertical gap cm."""
+    sk, v = rig.mesh.skin, posed(rig, aus)
+    ul, ll = rig.face.landmarks["upper_lip_centre"], rig.face.landmarks["lower_lip_centre"]
+    corner = rig.face.landmarks["mouth_corner"].col
+    rows_up, rows_lo = ul.row + 1, ll.row - 1  # the margin rows next to the mouth fold
+    out = []
+    for c in range(corner + 1):
+        a, b = v[sk.index(rows_up, c)], v[sk.index(rows_lo, c)]
+        out.append((float((a[0] + b[0]) / 2), float(a[1] - b[1])))
+    return out
+
+
+def lips_forward(rig, aus):
+    return float(min(move(rig, aus, "upper_lip_centre")[2], move(rig, aus, "lower_lip_centre")[2]))
+
+
+# -- brows -----------------------------------------------------------------------------------------
+def test_au1_raises_the_inner_brow(rig, iod):
+    assert move(rig, "AU1", "inner_brow.L")[1] >= 0.12 * iod
+
+
+def test_au2_raises_the_outer_brow(rig, iod):
+    assert move(rig, "AU2", "outer_brow.L")[1] >= 0.12 * iod
+
+
+def test_au1_plus_2_raises_both_parts_at_least_as_much_as_each_alone(rig):
+    both = "AU1+AU2"
+    assert move(rig, both, "inner_brow.L")[1] >= move(rig, "AU1", "inner_brow.L")[1]
+    assert move(rig, both, "outer_brow.L")[1] >= move(rig, "AU2", "outer_brow.L")[1]
+    assert move(rig, both, "mid_brow.L")[1] >= max(move(rig, "AU1", "mid_brow.L")[1], move(rig, "AU2", "mid_brow.L")[1])
+
+
+def test_au4_lowers_the_brow_and_draws_the_brows_together(rig, iod):
+    assert -move(rig, "AU4", "inner_brow.L")[1] >= 0.08 * iod
+    v, r = posed(rig, "AU4"), rig.rest
+    gap = lambda p: rig.landmark(p, "inner_brow.L")[0] - rig.landmark(p, "inner_brow.R")[0]  # noqa: E731
+    assert gap(r) - gap(v) >= 0.06 * iod
+
+
+# -- eyes ------------------------------------------------------------------------------------------
+def _eye(rig):
+    eye = next(c for c in rig.face.components.values() if c.kind == "eye")
+    return np.asarray(eye.place.translate, float), float(eye.radius), float(eye.iris_radius)
+
+
+def test_au5_shows_sclera_above_the_iris(rig):
+    c, r, ri = _eye(rig)
+    iris_top = c[1] + r * ri / r  # the iris disc's upper edge (the cornea faces +z)
+    assert rig.landmark(rig.rest, "upper_lid_centre.L")[1] < iris_top  # at rest the lid covers it
+    assert rig.landmark(posed(rig, "AU5"), "upper_lid_centre.L")[1] > iris_top + 0.05
+
+
+@pytest.mark.parametrize("aus, sign", [("AU63", 1), ("AU64", -1)])
+def test_au63_au64_move_the_iris_and_the_upper_lid_follows(rig, aus, sign):
+    _, _, ri = _eye(rig)
+    part = next(p for p in rig.mesh.parts if p.attach == "eye")
+    s, e = part.vertices
+    front = rig.rest[s:e, 2] > np.percentile(rig.rest[s:e, 2], 97)  # the cornea's cap: moves with the iris
+    dy = float((posed(rig, aus)[s:e][front, 1] - rig.rest[s:e][front, 1]).mean())
+    assert sign * dy >= 0.30 * 2 * ri
+    lid = sign * move(rig, aus, "upper_lid_centre.L")[1]
+    assert lid >= 0.5 * sign * dy  # the upper lid follows the gaze, as real lids do
+
+
+# -- mouth -----------------------------------------------------------------------------------------
+def test_au25_parts_the_lips(rig):
+    gap = dict(margin_gaps(rig, "AU25"))
+    assert max(gap.values()) >= 0.10 * mouth_width(rig)
+
+
+def test_au18_puckers_narrow_and_forward(rig):
+    assert mouth_width(rig, "AU18") <= 0.75 * mouth_width(rig)
+    assert lips_forward(rig, "AU18") >= 0.6
+
+
+def test_au22_funnels_forward_with_a_round_opening(rig):
+    assert lips_forward(rig, "AU22") >= 0.5
+    gaps = margin_gaps(rig, "AU22")
+    height = max(g for _, g in gaps)  # the opening's tallest point
+    rest = dict(margin_gaps(rig))
+    # the opening reaches out to where the lips part by more than at rest plus 1 mm
+    open_x = [x for (x, g), g0 in zip(gaps, rest.values()) if g > g0 + 0.1]
+    assert open_x, "AU22 must open the lips"
+    width = 2 * max(open_x)
+    assert height > 0 and width / height <= 2.0
+
+
+def test_neutral_is_neutral(rig):
+    """The rest face neither presses nor parts its lips noticeably, and its lids show the iris."""
+    gaps = [g for _, g in margin_gaps(rig)]
+    assert 0.0 < gaps[0] < 0.2
+    c, r, ri = _eye(rig)
+    up = rig.landmark(rig.rest, "upper_lid_centre.L")[1] - c[1]
+    lo = c[1] - rig.landmark(rig.rest, "lower_lid_centre.L")[1]
+    assert up > 0.6 * ri and lo > 0.6 * ri  # not squinting: most of the iris is visible
+
+
+# -- images: what a viewer sees ----------------------------------------------------------------------
+def _classes(img: np.ndarray) -> dict[str, np.ndarray]:
+    """Boolean masks of the materials by their colour in an sRGB render (H, W, 3) uint8."""
+    f = img.astype(np.float64) / 255.0
+    R, G, B = f[..., 0], f[..., 1], f[..., 2]
+    hi, lo = f.max(-1), f.min(-1)
+    return {
+        "iris": (G > R + 0.06) & (G > B + 0.06),
+        "sclera": (hi - lo < 0.09) & (hi > 0.7),
+        "lips": (R > 0.25) & ((R - G) / np.maximum(R, 1e-6) > 0.33) & (B < R),
+        "teeth": (hi - lo < 0.2) & (hi > 0.55) & (R >= B) & ~((hi - lo < 0.09) & (B > R - 0.01)),
+    }
+
+
+@pytest.fixture(scope="module")
+def renderer(rig):
+    gl = pytest.importorskip("facs_engine_plugins.gl_scene")
+    try:
+        r = gl.SceneRenderer(rig.mesh, width=320, height=320, samples=0, supersample=1, creases=rig.face.lattice.creases)
+    except Exception as exc:  # no GL on this machine
+        pytest.skip(f"no headless GL: {exc}")
+    yield gl, r
+    r.release()
+
+
+def _shot(rig, renderer, aus, target, half_height):
+    gl, r = renderer
+    cam = gl.Camera(target, 0.0, 0.0, 60.0, True, half_height, 30.0, 20.0)
+    return _classes(r.image(posed(rig, aus), cam))
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("aus", ["AU43", "AU45"])
+def test_closed_lids_hide_all_of_the_eye(rig, renderer, aus):
+    c, _, _ = _eye(rig)
+    rest = _shot(rig, renderer, None, (0.0, float(c[1]), 8.0), 4.0)
+    assert rest["iris"].sum() > 200 and rest["sclera"].sum() > 100  # the classifier sees an open eye
+    shut = _shot(rig, renderer, aus, (0.0, float(c[1]), 8.0), 4.0)
+    assert shut["iris"].sum() == 0 and shut["sclera"].sum() == 0
+
+
+@pytest.mark.gl
+def test_au28_rolls_the_red_of_the_lips_in(rig, renderer):
+    y = float(rig.landmark(rig.rest, "upper_lip_centre")[1])
+    rest = _shot(rig, renderer, None, (0.0, y, 8.0), 3.0)["lips"].sum()
+    assert rest > 500
+    assert _shot(rig, renderer, "AU28", (0.0, y, 8.0), 3.0)["lips"].sum() <= 0.4 * rest
+
+
+@pytest.mark.gl
+def test_au25_shows_the_teeth(rig, renderer):
+    y = float(rig.landmark(rig.rest, "upper_lip_centre")[1])
+    rest = _shot(rig, renderer, None, (0.0, y, 8.0), 3.0)["teeth"].sum()
+    parted = _shot(rig, renderer, "AU25", (0.0, y, 8.0), 3.0)["teeth"].sum()
+    assert parted > rest + 150
