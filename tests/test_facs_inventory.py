@@ -318,7 +318,7 @@ def _eye_clearance(rig, v):
 
 
 POSES = [f"AU{n}" for n in INVENTORY] + [f"expr:{e}" for e in EMOTIONS] + [
-    "expr:duchenne_smile", "expr:social_smile", "expr:pain", "expr:blink", "expr:yawn",
+    "expr:contempt_trace", "expr:duchenne_smile", "expr:social_smile", "expr:pain", "expr:blink", "expr:yawn",
     "expr:viseme_a", "expr:viseme_o", "expr:viseme_u", "expr:viseme_m", "expr:viseme_f",
     "AU4+AU6+AU7+AU43", "AU5+AU7", "AU6+AU7+AU43", "AU12+AU25+AU26", "AU17+AU24", "AU18+AU27",
 ]

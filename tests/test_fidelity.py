@@ -202,3 +202,41 @@ def test_au25_shows_the_teeth(rig, renderer):
     rest = _shot(rig, renderer, None, (0.0, y, 8.0), 3.0)["teeth"].sum()
     parted = _shot(rig, renderer, "AU25", (0.0, y, 8.0), 3.0)["teeth"].sum()
     assert parted > rest + 150
+
+
+# -- emotions (EMFACS prototypes at apex) --------------------------------------------------------------
+def _expr(rig, lib, name):
+    key = f"expr:{name}"
+    if key not in _poses:
+        _poses[key] = rig.pose(lib.expression_aus(name)).vertices.astype(np.float64)
+    return _poses[key]
+
+
+def _emove(rig, lib, name, lm):
+    return rig.landmark(_expr(rig, lib, name), lm) - rig.landmark(rig.rest, lm)
+
+
+def test_sadness_raises_the_inner_brows_and_draws_them_together(rig, lib, iod):
+    assert _emove(rig, lib, "sadness", "inner_brow.L")[1] >= 0.06 * iod
+    assert _emove(rig, lib, "sadness", "inner_brow.L")[0] < 0  # toward the midline
+    assert _emove(rig, lib, "sadness", "mouth_corner.L")[1] <= -0.04 * iod
+
+
+@pytest.mark.parametrize("name", ["surprise", "fear"])
+def test_surprise_and_fear_widen_the_eyes(rig, lib, name):
+    c, r, ri = _eye(rig)
+    v = _expr(rig, lib, name)
+    assert rig.landmark(v, "upper_lid_centre.L")[1] > c[1] + ri  # sclera above the iris
+    assert _emove(rig, lib, name, "lower_lid_centre.L")[1] <= 0.02  # the lower lid does not rise: no squint
+
+
+def test_disgust_wrinkles_the_nose_and_raises_the_upper_lip(rig, lib, iod):
+    assert _emove(rig, lib, "disgust", "nostril_wing.L")[1] >= 0.06 * iod
+    assert _emove(rig, lib, "disgust", "upper_lip_centre")[1] >= 0.06 * iod
+
+
+def test_contempt_is_a_visible_one_sided_smirk_and_the_trace_is_kept(rig, lib, iod):
+    right, left = _emove(rig, lib, "contempt", "mouth_corner.R"), _emove(rig, lib, "contempt", "mouth_corner.L")
+    assert np.linalg.norm(right) >= 0.06 * iod and np.linalg.norm(left) < 1e-4
+    trace = _emove(rig, lib, "contempt_trace", "mouth_corner.R")
+    assert 0 < np.linalg.norm(trace) < 0.5 * np.linalg.norm(right)

@@ -3,6 +3,8 @@ au: 9
 name: Nose Wrinkler
 description: "Levator labii superioris alaeque nasi (and nasalis): raises the nose wings and the upper lip beside them, wrinkles the side and root of the nose (nasalis bulging, c > 0), pulls the inner brows down a little (procerus)."
 muscles:
-  levator_labii_alaeque_nasi: -0.1
+  levator_labii_alaeque_nasi: -0.13
   nasalis: 0.5
-  procerus: -0.1
+  procerus: -0.15
+  levator_labii_superioris: -0.05
+  orbicularis_oculi_palpebral_lower: -0.15

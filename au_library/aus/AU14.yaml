@@ -3,4 +3,4 @@ au: 14
 name: Dimpler
 description: "Buccinator: tightens the mouth corners and pulls them back into the cheek; a dimple forms beside the corner."
 muscles:
-  buccinator: -0.25
+  buccinator: -0.3

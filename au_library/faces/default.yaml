@@ -258,7 +258,7 @@ muscles:
     max_stretch: 0.6
     radius: 1.3
     block: {rows: [11, 18], cols: [5, 13]}   # rows brow_low..socket_back
-    params: {lid: upper, margin: upper_lid_centre, opposite: lower_lid_centre, gap: 0.03, mode: angle, angle_deg: 14.0, row_weights: [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}
+    params: {lid: upper, margin: upper_lid_centre, opposite: lower_lid_centre, gap: 0.03, mode: angle, angle_deg: 20.0, row_weights: [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}
   orbicularis_oculi_palpebral_lower:
     kind: eyelid
     side: bilateral
@@ -310,7 +310,7 @@ muscles:
   buccinator:
     side: bilateral
     fibres:
-      - {bone: [3.553, -6.929, 6.618], skin: [2.453, -6.929, 8.518]}
+      - {bone: [3.003, -6.829, 6.518], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 1.3
     block: {rows: [32, 44], cols: [3, 14]}   # rows upper_lip..mentolabial

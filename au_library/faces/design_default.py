@@ -516,7 +516,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU5 (c < 0: raises the upper lid by angle_deg); AU41 (c > 0: relaxation, the lid droops).
     mus["levator_palpebrae"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.6, "radius": 1.3, "block": upper,
-        "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 14.0,
+        "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 20.0,
                    "row_weights": [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}}
     # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid).
     mus["orbicularis_oculi_palpebral_lower"] = {
@@ -552,7 +552,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU14: buccinator, from the alveolar processes at the molars forward to the modiolus: pulls
     # the corner back into the cheek (the dimple).
     mus["buccinator"] = {
-        "fibres": [fib(corner + (1.1, 0.0, -1.9), corner)],
+        "fibres": [fib(corner + (0.55, 0.1, -2.0), corner)],
         "max_stretch": 0.2, "radius": 1.3, "block": block("upper_lip", "mentolabial", 3, 14)}
     # AU16: depressor labii inferioris, from the oblique line of the mandible up to the lower lip.
     mus["depressor_labii_inferioris"] = {
