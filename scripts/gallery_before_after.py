@@ -1,0 +1,105 @@
+"""Before/after sheet of the fidelity work (issue 9): the same shots rendered by an older checkout of the
+project ("before") and by this one ("after"), side by side.
+
+The "before" images are rendered by a subprocess that imports the older checkout's ``facs_engine``,
+``facs_engine_plugins`` and ``au_library`` (through a folder of links put first on PYTHONPATH), so the
+two columns differ only by the code and data of the two trees. Make the older checkout with e.g.
+``git worktree add --detach /tmp/before <commit>``.
+
+Usage: scripts/gallery_before_after --before /tmp/before [OUT_PNG]   (default docs/gallery/fidelity_before_after.png)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+W = H = 260
+#: (label, AUs or an expression name or None for rest, camera)
+SHOTS = [
+    ("neutral", None, "face"), ("AU1", "AU1", "face"), ("AU2", "AU2", "face"), ("AU1+2", "AU1+AU2", "face"),
+    ("AU4", "AU4", "face"), ("AU5", "AU5", "eyes"), ("AU6", "AU6", "face"), ("AU9", "AU9", "face"),
+    ("AU14", "AU14", "mouth"), ("AU15", "AU15", "face"), ("AU17", "AU17", "side"), ("AU18", "AU18", "mouth"),
+    ("AU18 side", "AU18", "side"), ("AU22", "AU22", "mouth"), ("AU22 side", "AU22", "side"), ("AU25", "AU25", "mouth"),
+    ("AU28", "AU28", "mouth"), ("AU43", "AU43", "eyes"), ("AU45", "AU45", "eyes"), ("AU63", "AU63", "eyes"),
+    ("AU64", "AU64", "eyes"),
+    ("happiness", "happiness", "face"), ("sadness", "sadness", "face"), ("surprise", "surprise", "face"),
+    ("fear", "fear", "face"), ("anger", "anger", "face"), ("disgust", "disgust", "face"), ("contempt", "contempt", "face"),
+]
+
+
+def render_shots(npz: Path) -> None:
+    """Render SHOTS with whatever facs_engine is importable; save them as arrays in ``npz``."""
+    from facs_engine.api import load_library, load_rig
+    from facs_engine_plugins.gl_scene import Camera, SceneRenderer
+
+    cams = {
+        "face": Camera((0.0, -3.0, 8.0), 12.0, 4.0, 60.0, True, 8.6, 30.0, 20.0),
+        "eyes": Camera((0.0, 0.9, 8.0), 0.0, 0.0, 60.0, True, 5.4, 30.0, 20.0),
+        "mouth": Camera((0.9, -7.3, 9.0), 35.0, 4.0, 60.0, True, 3.2, 30.0, 20.0),
+        "side": Camera((0.0, -6.5, 9.0), 90.0, 0.0, 60.0, True, 4.5, 30.0, 20.0),
+    }
+    lib = load_library()
+    rig = load_rig(library=lib)
+    r = SceneRenderer(rig.mesh, width=W, height=H, samples=4, supersample=2, creases=rig.face.lattice.creases)
+    imgs = {}
+    try:
+        for name, aus, cam in SHOTS:
+            if aus is None:
+                v = rig.rest
+            elif aus in lib.expressions:
+                v = rig.pose(lib.expression_aus(aus)).vertices
+            else:
+                v = rig.pose(aus).vertices
+            imgs[name] = r.image(v, cams[cam])
+    finally:
+        r.release()
+    np.savez_compressed(npz, **imgs)
+
+
+def _render_in(tree: Path, npz: Path) -> None:
+    """Run render_shots in a subprocess that imports the checkout ``tree``."""
+    with tempfile.TemporaryDirectory() as links:
+        for name, sub in (("facs_engine", "src/facs_engine"), ("facs_engine_plugins", "plugins"),
+                          ("facs_engine_au_library", "au_library")):
+            os.symlink(tree / sub, Path(links) / name)
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([links, str(HERE)]))
+        subprocess.run([sys.executable, str(Path(__file__).resolve()), "--render-only", str(npz)], env=env, check=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="Before/after sheet of two checkouts' renders.")
+    ap.add_argument("out", nargs="?", default="docs/gallery/fidelity_before_after.png", type=Path)
+    ap.add_argument("--before", type=Path, help="the older checkout (a git worktree)")
+    ap.add_argument("--render-only", type=Path, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.render_only:
+        render_shots(args.render_only)
+        return 0
+    if not args.before or not (args.before / "src" / "facs_engine").is_dir():
+        ap.error("--before must name a checkout of the project (with src/facs_engine)")
+    from contact_sheet import grid, label, sheet
+    from facs_engine_plugins.png import write_png
+
+    with tempfile.TemporaryDirectory() as tmp:
+        before_npz, after_npz = Path(tmp) / "before.npz", Path(tmp) / "after.npz"
+        _render_in(args.before.resolve(), before_npz)
+        render_shots(after_npz)
+        before, after = np.load(before_npz), np.load(after_npz)
+        pairs = [sheet([[label(before[n].copy(), f"{n} before"), label(after[n].copy(), "after")]], spacing=2)
+                 for n, _, _ in SHOTS]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    write_png(args.out, grid(pairs, 4, spacing=10), level=9)
+    print("wrote", args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
