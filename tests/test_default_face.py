@@ -121,3 +121,16 @@ def test_the_design_check_script_passes():
     run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
     assert "ALL OK" in run.stdout
+
+
+def test_default_yaml_is_what_the_design_script_writes():
+    """default.yaml is generated: it must be the design script's current output (rerun the script)."""
+    import importlib.util
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parents[1] / "au_library" / "faces"
+    spec = importlib.util.spec_from_file_location("design_default", here / "design_default.py")
+    design = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(design)
+    assert design.face_yaml() == (here / "default.yaml").read_text(encoding="utf-8"), \
+        "au_library/faces/default.yaml is stale: run python au_library/faces/design_default.py"

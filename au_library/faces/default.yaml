@@ -5,13 +5,11 @@
 # Row and column roles: see README.md beside this file.
 schema_version: 1
 face: default
-description: >-
-  Default adult head, about 23 cm crown to chin, with eye sockets, nostrils and mouth
-  modelled as folds of the lattice sheet; eyes and teeth as components.
+description: Default adult head, about 23 cm crown to chin, with eye sockets, nostrils and mouth modelled as folds of the lattice sheet; eyes and teeth as components.
 unit: cm
 lattice:
   crown: [0.0, 12.0, -0.5]
-  creases: [15]   # the upper-lid margin (its normals stay sharp)
+  creases: [15]  # the upper-lid margin (its normals stay sharp)
   rows:
     # 0 cranium_0
     - [[0.0, 11.55, 3.365], [0.142, 11.55, 3.364], [0.283, 11.55, 3.361], [0.425, 11.55, 3.353], [0.566, 11.55, 3.34], [0.708, 11.55, 3.321], [0.83, 11.55, 3.3], [1.013, 11.55, 3.257], [1.155, 11.55, 3.214], [1.278, 11.55, 3.169], [1.42, 11.55, 3.107], [1.563, 11.55, 3.032], [1.726, 11.55, 2.93], [1.868, 11.55, 2.823], [2.071, 11.55, 2.636], [2.313, 11.55, 2.342], [2.551, 11.55, 1.933], [2.765, 11.55, 1.366], [2.849, 11.55, 1.018], [2.907, 11.55, 0.666], [2.943, 11.55, 0.311], [2.961, 11.55, -0.045], [2.967, 11.55, -0.406], [2.963, 11.55, -0.777], [2.937, 11.55, -1.163], [2.88, 11.55, -1.569], [2.782, 11.55, -1.994], [2.629, 11.55, -2.434], [2.407, 11.55, -2.881], [2.1, 11.55, -3.314], [1.696, 11.55, -3.703], [1.197, 11.55, -4.007], [0.621, 11.55, -4.193], [0.0, 11.55, -4.248]]
@@ -170,8 +168,9 @@ components:
     arch_depth: 1.0
     height: 0.9
     place: {translate: [0.0, -8.18, 7.979]}
-skin_materials:   # the red of the lips: upper border to lower vermilion, out to the mouth corner
-  lips: [{rows: [33, 42], cols: [0, 7]}]
+skin_materials:  # the red of the lips: upper border to lower vermilion, out to the mouth corner
+  lips:
+    - {rows: [33, 42], cols: [0, 7]}
 jaw:
   pivot: [0.0, -3.2, 1.0]
   axis: [1.0, 0.0, 0.0]
@@ -190,7 +189,7 @@ muscles:
       - {bone: [2.206, 7.55, 7.682], skin: [2.646, 2.55, 9.315]}
     max_stretch: 0.3
     radius: 2.2
-    block: {rows: [5, 13], cols: [0, 10]}   # rows forehead_0..lid_upper
+    block: {rows: [5, 13], cols: [0, 10]}  # rows forehead_0..lid_upper
   frontalis_lateral:
     side: bilateral
     fibres:
@@ -198,28 +197,28 @@ muscles:
       - {bone: [4.502, 7.55, 6.317], skin: [5.261, 2.55, 7.467]}
     max_stretch: 0.3
     radius: 2.2
-    block: {rows: [5, 13], cols: [6, 17]}   # rows forehead_0..lid_upper
+    block: {rows: [5, 13], cols: [6, 17]}  # rows forehead_0..lid_upper
   corrugator_supercilii:
     side: bilateral
     fibres:
       - {bone: [0.983, 1.803, 8.414], skin: [3.328, 2.55, 9.059]}
     max_stretch: 0.2
     radius: 2.0
-    block: {rows: [7, 12], cols: [0, 13]}   # rows forehead_2..lid_sulcus
+    block: {rows: [7, 12], cols: [0, 13]}  # rows forehead_2..lid_sulcus
   depressor_supercilii:
     side: bilateral
     fibres:
       - {bone: [1.291, 1.013, 8.25], skin: [1.851, 2.55, 9.486]}
     max_stretch: 0.2
     radius: 1.3
-    block: {rows: [7, 12], cols: [0, 9]}   # rows forehead_2..lid_sulcus
+    block: {rows: [7, 12], cols: [0, 9]}  # rows forehead_2..lid_sulcus
   procerus:
     side: midline
     fibres:
       - {bone: [0.0, 0.269, 9.262], skin: [0.0, 2.55, 9.486]}
     max_stretch: 0.2
     radius: 1.2
-    block: {rows: [8, 13], cols: [0, 5]}   # rows forehead_3..lid_upper
+    block: {rows: [8, 13], cols: [0, 5]}  # rows forehead_3..lid_upper
   orbicularis_oculi_orbital:
     side: bilateral
     fibres:
@@ -227,7 +226,7 @@ muscles:
       - {bone: [4.82, 0.536, 6.807], skin: [5.62, -0.864, 6.407]}
     max_stretch: 0.2
     radius: 1.9
-    block: {rows: [24, 27], cols: [6, 17]}   # rows malar..nose_tip
+    block: {rows: [24, 27], cols: [6, 17]}  # rows malar..nose_tip
   levator_labii_superioris:
     side: bilateral
     fibres:
@@ -235,21 +234,21 @@ muscles:
       - {bone: [0.975, -0.883, 8.346], skin: [1.423, -4.8, 9.145]}
     max_stretch: 0.2
     radius: 1.9
-    block: {rows: [26, 37], cols: [0, 10]}   # rows nose_low..mouth_u2
+    block: {rows: [26, 37], cols: [0, 10]}  # rows nose_low..mouth_u2
   zygomaticus_major:
     side: bilateral
     fibres:
       - {bone: [5.295, -2.1, 6.007], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 2.1
-    block: {rows: [25, 44], cols: [1, 16]}   # rows cheek..mentolabial
+    block: {rows: [25, 44], cols: [1, 16]}  # rows cheek..mentolabial
   depressor_anguli_oris:
     side: bilateral
     fibres:
       - {bone: [2.908, -9.7, 6.885], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 2.0
-    block: {rows: [33, 45], cols: [2, 14]}   # rows upper_lip_border..chin
+    block: {rows: [33, 45], cols: [2, 14]}  # rows upper_lip_border..chin
   levator_palpebrae:
     kind: eyelid
     side: bilateral
@@ -257,7 +256,7 @@ muscles:
       - {bone: [3.15, 0.6, 7.1], skin: [3.15, 1.114, 8.305]}
     max_stretch: 0.6
     radius: 1.3
-    block: {rows: [11, 18], cols: [5, 13]}   # rows brow_low..socket_back
+    block: {rows: [11, 18], cols: [5, 13]}  # rows brow_low..socket_back
     params: {lid: upper, margin: upper_lid_centre, opposite: lower_lid_centre, gap: 0.03, mode: angle, angle_deg: 20.0, row_weights: [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}
   orbicularis_oculi_palpebral_lower:
     kind: eyelid
@@ -266,7 +265,7 @@ muscles:
       - {bone: [3.15, 0.6, 7.1], skin: [3.15, 0.145, 8.275]}
     max_stretch: 0.0
     radius: 1.3
-    block: {rows: [18, 24], cols: [5, 13]}   # rows socket_back..malar
+    block: {rows: [18, 24], cols: [5, 13]}  # rows socket_back..malar
     params: {lid: lower, margin: lower_lid_centre, opposite: upper_lid_centre, gap: 0.03, mode: aperture, fraction: 0.5, row_weights: [0.4, 0.8, 1.0, 1.0, 0.85, 0.6, 0.25]}
   orbicularis_oculi_palpebral:
     kind: eyelid
@@ -275,7 +274,7 @@ muscles:
       - {bone: [3.15, 0.6, 7.1], skin: [3.15, 1.114, 8.305]}
     max_stretch: 0.0
     radius: 1.3
-    block: {rows: [11, 18], cols: [5, 13]}   # rows brow_low..socket_back
+    block: {rows: [11, 18], cols: [5, 13]}  # rows brow_low..socket_back
     params: {lid: upper, margin: upper_lid_centre, opposite: lower_lid_centre, gap: 0.008, mode: aperture, fraction: 1.0, row_weights: [0.08, 0.3, 0.62, 1.0, 1.0, 1.0, 0.85, 0.5]}
   levator_labii_alaeque_nasi:
     side: bilateral
@@ -284,7 +283,7 @@ muscles:
       - {bone: [0.986, 1.032, 8.446], skin: [1.082, -5.55, 9.319]}
     max_stretch: 0.2
     radius: 1.7
-    block: {rows: [23, 33], cols: [0, 8]}   # rows lid_cheek..upper_lip_border
+    block: {rows: [23, 33], cols: [0, 8]}  # rows lid_cheek..upper_lip_border
   nasalis:
     side: bilateral
     fibres:
@@ -292,35 +291,35 @@ muscles:
       - {bone: [0.982, -1.3, 8.408], skin: [1.037, -1.3, 8.905]}
     max_stretch: 0.8
     radius: 1.0
-    block: {rows: [21, 26], cols: [0, 5]}   # rows lid_margin_lower..nose_low
+    block: {rows: [21, 26], cols: [0, 5]}  # rows lid_margin_lower..nose_low
   zygomaticus_minor:
     side: bilateral
     fibres:
       - {bone: [3.64, -1.3, 7.727], skin: [1.823, -6.25, 9.334]}
     max_stretch: 0.2
     radius: 1.6
-    block: {rows: [25, 34], cols: [1, 12]}   # rows cheek..upper_vermilion
+    block: {rows: [25, 34], cols: [1, 12]}  # rows cheek..upper_vermilion
   levator_anguli_oris:
     side: bilateral
     fibres:
       - {bone: [2.315, -3.196, 8.087], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 1.6
-    block: {rows: [26, 44], cols: [2, 12]}   # rows nose_low..mentolabial
+    block: {rows: [26, 44], cols: [2, 12]}  # rows nose_low..mentolabial
   buccinator:
     side: bilateral
     fibres:
       - {bone: [3.003, -6.829, 6.518], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 1.3
-    block: {rows: [32, 44], cols: [3, 14]}   # rows upper_lip..mentolabial
+    block: {rows: [32, 44], cols: [3, 14]}  # rows upper_lip..mentolabial
   depressor_labii_inferioris:
     side: bilateral
     fibres:
       - {bone: [0.949, -10.5, 8.109], skin: [0.379, -7.65, 9.842]}
     max_stretch: 0.2
     radius: 2.0
-    block: {rows: [40, 45], cols: [0, 8]}   # rows mouth_l1..chin
+    block: {rows: [40, 45], cols: [0, 8]}  # rows mouth_l1..chin
   mentalis:
     side: bilateral
     fibres:
@@ -328,21 +327,21 @@ muscles:
       - {bone: [0.0, -9.7, 9.192], skin: [0.0, -7.06, 9.729]}
     max_stretch: 0.6
     radius: 1.6
-    block: {rows: [32, 47], cols: [0, 6]}   # rows upper_lip..menton
+    block: {rows: [32, 47], cols: [0, 6]}  # rows upper_lip..menton
   risorius:
     side: bilateral
     fibres:
       - {bone: [5.653, -6.879, 7.118], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 2.0
-    block: {rows: [32, 45], cols: [1, 16]}   # rows upper_lip..chin
+    block: {rows: [32, 45], cols: [1, 16]}  # rows upper_lip..chin
   platysma:
     side: bilateral
     fibres:
       - {bone: [1.433, -11.6, 4.105], skin: [2.453, -6.929, 8.518]}
     max_stretch: 0.2
     radius: 2.0
-    block: {rows: [34, 47], cols: [1, 16]}   # rows upper_vermilion..menton
+    block: {rows: [34, 47], cols: [1, 16]}  # rows upper_vermilion..menton
   orbicularis_oris:
     kind: sphincter
     side: midline
@@ -350,7 +349,7 @@ muscles:
       - {bone: [0.0, -7.1, 8.929], skin: [0.0, -7.1, 9.729]}
     max_stretch: 0.6
     radius: 3.3
-    block: {rows: [31, 44], cols: [0, 13]}   # rows subnasale..mentolabial
+    block: {rows: [31, 44], cols: [0, 13]}  # rows subnasale..mentolabial
     params: {semi_axes: [3.8, 1.9, 2.5], gain: [0.28, 0.55, 0.0], push: [0.0, 0.0, -0.05]}
   orbicularis_oris_marginalis:
     kind: sphincter
@@ -359,7 +358,7 @@ muscles:
       - {bone: [0.0, -7.1, 8.929], skin: [0.0, -7.1, 9.729]}
     max_stretch: 1.0
     radius: 3.0
-    block: {rows: [31, 44], cols: [0, 13]}   # rows subnasale..mentolabial
+    block: {rows: [31, 44], cols: [0, 13]}  # rows subnasale..mentolabial
     params: {semi_axes: [4.0, 2.0, 1.4], gain: [0.08, 0.86, 0.0], push: [0.0, 0.0, -0.8]}
   incisivii:
     kind: sphincter
@@ -368,5 +367,5 @@ muscles:
       - {bone: [0.0, -7.1, 8.929], skin: [0.0, -7.1, 9.729]}
     max_stretch: 0.2
     radius: 3.3
-    block: {rows: [31, 44], cols: [0, 13]}   # rows subnasale..mentolabial
+    block: {rows: [31, 44], cols: [0, 13]}  # rows subnasale..mentolabial
     params: {semi_axes: [3.8, 2.0, 2.5], gain: [0.75, 0.15, 0.0], push: [0.0, 0.0, 0.8]}
