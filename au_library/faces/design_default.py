@@ -165,9 +165,15 @@ def relief(x: float, y: float) -> float:
     if u < 1:
         r += h * (1 - u * u) ** 2
     r += 0.6 * _g(x, y, 1.35, -3.85, 0.45, 0.4)
-    # lips (only within the mouth's width) and the recessed mouth corner
+    # lips (only within the mouth's width) and the recessed mouth corner: each lip's rolled red
+    # bulges round its own middle, which follows the outline toward the corner (lip_outline), with
+    # a slight ridge along the vermilion border (the "white roll")
     lipw = _smooth(MOUTH_CORNER_X + 0.35, MOUTH_CORNER_X - 0.6, x)
-    r += lipw * (0.42 * _g(0, y, 0, -6.65, 1, 0.45) + 0.32 * _g(0, y, 0, -7.7, 1, 0.42))
+    up, lo = lip_outline(min(x, MOUTH_CORNER_X))
+    ys = stomion_y(min(x, MOUTH_CORNER_X))
+    r += lipw * (0.42 * _g(0, y, 0, ys + 0.55 * up, 1, 0.25 + 0.25 * up)
+                 + 0.34 * _g(0, y, 0, ys - 0.6 * lo, 1, 0.22 + 0.25 * lo)
+                 + 0.05 * _g(0, y, 0, ys + up, 1, 0.07) + 0.04 * _g(0, y, 0, ys - lo, 1, 0.07))
     r -= 0.25 * _g(x, y, MOUTH_CORNER_X, Y_STOMION, 0.55, 0.55)
     # philtrum groove
     r -= 0.08 * _g(x, y, 0, -5.7, 0.35, 0.6)
@@ -335,8 +341,12 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
         ys = stomion_y(FACE_COL_X[j])
         S = skin_point(thetas[j], ys)
         f = max(0.0, 1 - (S[0] / xc) ** 2) ** 0.4 if j < COL["mouth_corner"] else 0.0   # full depth well out to the sides
+        up, lo = lip_outline(FACE_COL_X[j])
+        up0, lo0 = lip_outline(0.0)
         for name, mid, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_CORNER):
-            dy = cor[0] + f * (mid[0] - cor[0])
+            # the inner lip behind the red is as tall as the red above it: it tapers with the outline
+            k = {"mouth_u1": up / up0, "mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
+            dy = cor[0] + f * (k * mid[0] - cor[0])
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
 
@@ -356,9 +366,40 @@ def build_nose(P: np.ndarray, thetas: np.ndarray) -> None:
         P[ROW["nostril_out"], j] = curve(0.75) + (0.0, 0.55 * depth, 0.0)
 
 
+def lip_outline(x: float) -> tuple[float, float]:
+    """Heights of the upper and lower vermilion borders above / below the lip line at x (cm).
+
+    The upper border has a cupid's bow: two peaks about 0.55 cm off the midline with the philtral
+    dip between them; both lips taper toward the corner (the red narrows to ~1.2 mm), the lower lip
+    fuller than the upper, as in adult norms (upper red ~0.8-0.9 cm, lower ~1 cm at the midline)."""
+    u = min(abs(x) / MOUTH_CORNER_X, 1.0)
+    taper_u = (1 - u ** 2) ** 0.75
+    taper_l = (1 - u ** 2) ** 0.4
+    bow = 0.1 * math.exp(-((x - 0.55) / 0.32) ** 2) - 0.06 * math.exp(-(x / 0.2) ** 2)
+    up = 0.12 + (0.74 + bow) * taper_u
+    lo = 0.3 + 0.4 * taper_l
+    return up, lo
+
+
+def _lip_rows(Y: np.ndarray) -> None:
+    """Shape the vermilion rows in the mouth's columns after lip_outline (the lips' red outline)."""
+    for j in MOUTH_COLS:
+        x = FACE_COL_X[j]
+        ys = stomion_y(x)
+        up, lo = lip_outline(x)
+        Y[ROW["upper_lip_border"], j] = ys + up
+        Y[ROW["upper_vermilion"], j] = ys + 0.1 + 0.42 * (up - 0.1)
+        Y[ROW["lower_vermilion"], j] = ys - lo
+    # the columns just outside the corner blend back to the rows' own heights
+    for j, w in ((COL["mouth_corner"] + 1, 0.5), (COL["mouth_corner"] + 2, 0.2)):
+        for name in ("upper_lip_border", "upper_vermilion"):
+            Y[ROW[name], j] = w * Y[ROW[name], COL["mouth_corner"]] + (1 - w) * Y[ROW[name], j]
+
+
 def build_lattice() -> tuple[np.ndarray, np.ndarray]:
     thetas = column_angles()
     Y = row_heights(thetas)
+    _lip_rows(Y)
     P = np.zeros((N_ROWS, M_COLS, 3))
     for i in range(N_ROWS):
         for j in range(M_COLS):
