@@ -1,7 +1,7 @@
 schema_version: 1
 au: 6
 name: Cheek Raiser
-description: "Orbicularis oculi, pars orbitalis: lifts the cheek and gathers the skin toward the eye; the lower lid is pushed up (the lower-lid actuator at 0.3) and the eye narrows from below."
+description: "Orbicularis oculi, pars orbitalis: lifts the cheek and gathers the skin toward the eye; the lower lid is pushed up (the lower-lid actuator at 0.45) and the eye narrows from below."
 muscles:
   orbicularis_oculi_orbital: -0.28
   orbicularis_oculi_palpebral_lower: -0.45
