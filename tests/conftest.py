@@ -101,3 +101,19 @@ def tiny_library(tiny_library_dir):
     from facs_engine.plugins import Plugins
 
     return Library.load([tiny_library_dir], shipped=False, actuator_kinds=Plugins(entry_points=False).actuator_kinds())
+
+
+@pytest.fixture(scope="session")
+def shipped_library():
+    """The shipped FACS library (loaded once per test session)."""
+    from facs_engine.api import load_library
+
+    return load_library()
+
+
+@pytest.fixture(scope="session")
+def default_rig(shipped_library):
+    """The default face compiled against the shipped AUs (once per test session)."""
+    from facs_engine.api import load_rig
+
+    return load_rig(library=shipped_library)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from facs_engine.api import load_library, load_rig
-from facs_engine.intersect import self_intersections, sphere_clearance
+from facs_engine.intersect import rigidly_moved, self_intersections, sphere_clearance
 
 UPPER_FACE = [1, 2, 4, 5, 6, 7, 41, 42, 43, 44, 45, 46]
 LOWER_FACE = [9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 22, 23, 24, 25, 26, 27, 28]
@@ -302,12 +302,7 @@ def _eyeballs(rig, v):
         if p.attach != "eye":
             continue
         s, e = p.vertices
-        X, Y = rig.rest[s:e].astype(np.float64), v[s:e].astype(np.float64)
-        mx, my = X.mean(0), Y.mean(0)
-        U, _, Wt = np.linalg.svd((X - mx).T @ (Y - my))
-        d = np.sign(np.linalg.det(U @ Wt))
-        R = (U @ np.diag([1, 1, d]) @ Wt).T
-        out.append((my + R @ (np.asarray(p.pivot) - mx), radius))
+        out.append((rigidly_moved(rig.rest[s:e], v[s:e], p.pivot), radius))
     return out
 
 

@@ -12,17 +12,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from facs_engine.api import load_library, load_rig
 
 
 @pytest.fixture(scope="module")
-def lib():
-    return load_library()
+def lib(shipped_library):
+    return shipped_library
 
 
 @pytest.fixture(scope="module")
-def rig(lib):
-    return load_rig(library=lib)
+def rig(default_rig):
+    return default_rig
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from facs_engine.intersect import mesh_intersections, segments_cross_triangles, self_intersections, sphere_clearance
+from facs_engine.intersect import (mesh_intersections, rigidly_moved, segments_cross_triangles, self_intersections,
+                                   sphere_clearance)
 
 TRI = np.array([[[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]])
 
@@ -53,3 +54,13 @@ def test_sphere_clearance_is_negative_inside():
     V, T = _quad(0.0, shift=-0.5)
     assert abs(sphere_clearance(V, T, (0, 0, 1.5), 1.0) - 0.5) < 1e-9
     assert sphere_clearance(V, T, (0, 0, 0.5), 1.0) < 0
+
+
+def test_rigidly_moved_follows_a_rotation_and_a_shift():
+    rng = np.random.default_rng(0)
+    X = rng.normal(size=(20, 3))
+    c, s = np.cos(0.4), np.sin(0.4)
+    R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+    Y = X @ R.T + [1, 2, 3]
+    p = np.array([0.5, -0.2, 0.1])
+    assert np.allclose(rigidly_moved(X, Y, p), R @ p + [1, 2, 3])

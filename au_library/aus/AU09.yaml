@@ -6,5 +6,4 @@ muscles:
   levator_labii_alaeque_nasi: -0.13
   nasalis: 0.5
   procerus: -0.15
-  levator_labii_superioris: -0.05
   orbicularis_oculi_palpebral_lower: -0.15

@@ -3,5 +3,5 @@ au: 43
 name: Eyes Closed
 description: "Levator palpebrae relaxed and orbicularis oculi, pars palpebralis: the upper lids come down onto the lower ones (eyelid kind; gap 0.3 mm)."
 muscles:
-  levator_palpebrae: 0.6
+  levator_palpebrae: 0.42
   orbicularis_oculi_palpebral: -1.0

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from facs_engine.api import load_library, load_rig
-from facs_engine.intersect import mesh_intersections, self_intersections, sphere_clearance
+from facs_engine.intersect import mesh_intersections, rigidly_moved, self_intersections, sphere_clearance
 
 #: landmark: what it must do at E, per AU (with the least motion, cm; 0.2 unless given)
 EXPECT = {
@@ -49,12 +49,7 @@ def eyeballs(rig, v: np.ndarray) -> list[tuple[np.ndarray, float]]:
         if p.attach != "eye":
             continue
         s, e = p.vertices
-        X, Y = rig.rest[s:e].astype(np.float64), v[s:e].astype(np.float64)
-        mx, my = X.mean(0), Y.mean(0)
-        U, _, Wt = np.linalg.svd((X - mx).T @ (Y - my))
-        d = np.sign(np.linalg.det(U @ Wt))
-        R = (U @ np.diag([1, 1, d]) @ Wt).T
-        out.append((my + R @ (np.asarray(p.pivot) - mx), radius))
+        out.append((rigidly_moved(rig.rest[s:e], v[s:e], p.pivot), radius))
     return out
 
 

@@ -345,7 +345,7 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
         up0, lo0 = lip_outline(0.0)
         for name, mid, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_CORNER):
             # the inner lip behind the red is as tall as the red above it: it tapers with the outline
-            k = {"mouth_u1": up / up0, "mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
+            k = {"mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
             dy = cor[0] + f * (k * mid[0] - cor[0])
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
@@ -376,7 +376,7 @@ def lip_outline(x: float) -> tuple[float, float]:
     taper_u = (1 - u ** 2) ** 0.75
     taper_l = (1 - u ** 2) ** 0.4
     bow = 0.1 * math.exp(-((x - 0.55) / 0.32) ** 2) - 0.06 * math.exp(-(x / 0.2) ** 2)
-    up = 0.12 + (0.74 + bow) * taper_u
+    up = 0.18 + (0.68 + bow) * taper_u
     lo = 0.3 + 0.4 * taper_l
     return up, lo
 
@@ -388,7 +388,7 @@ def _lip_rows(Y: np.ndarray) -> None:
         ys = stomion_y(x)
         up, lo = lip_outline(x)
         Y[ROW["upper_lip_border"], j] = ys + up
-        Y[ROW["upper_vermilion"], j] = ys + 0.1 + 0.42 * (up - 0.1)
+        Y[ROW["upper_vermilion"], j] = ys + 0.06 + 0.45 * (up - 0.06)
         Y[ROW["lower_vermilion"], j] = ys - lo
     # the columns just outside the corner blend back to the rows' own heights
     for j, w in ((COL["mouth_corner"] + 1, 0.5), (COL["mouth_corner"] + 2, 0.2)):
@@ -632,7 +632,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "block": lips, "params": {"semi_axes": [3.8, 1.9, 2.5], "gain": [0.28, 0.55, 0.0], "push": [0.0, 0.0, -0.05]}}
     mus["orbicularis_oris_marginalis"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 1.0, "radius": 3.0,
-        "block": lips, "params": {"semi_axes": [4.0, 2.0, 1.4], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
+        "block": lips, "params": {"semi_axes": [4.0, 2.0, 0.9], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
     mus["incisivii"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
         "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}

@@ -153,3 +153,17 @@ def sphere_clearance(V: np.ndarray, T: np.ndarray, centre: np.ndarray, radius: f
     for w in ((1, 0, 0), (0, 1, 0), (0, 0, 1), (0.5, 0.5, 0), (0.5, 0, 0.5), (0, 0.5, 0.5), (1 / 3, 1 / 3, 1 / 3)):
         best = min(best, float((np.linalg.norm(np.einsum("k,tkj->tj", np.array(w), q) - c, axis=1) - radius).min()))
     return best
+
+
+def rigidly_moved(rest: np.ndarray, posed: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """Where the rigid motion that best maps ``rest`` onto ``posed`` (Kabsch fit) takes ``point``.
+
+    rest, posed : (N, 3) the same points before and after a rigid motion (an eyeball's vertices);
+    point : (3,) e.g. the eyeball's rest centre. Returns (3,) float64.
+    """
+    X, Y = np.asarray(rest, dtype=np.float64), np.asarray(posed, dtype=np.float64)
+    mx, my = X.mean(0), Y.mean(0)
+    U, _, Wt = np.linalg.svd((X - mx).T @ (Y - my))
+    d = np.sign(np.linalg.det(U @ Wt))
+    R = (U @ np.diag([1, 1, d]) @ Wt).T
+    return my + R @ (np.asarray(point, dtype=np.float64) - mx)
