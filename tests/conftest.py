@@ -104,7 +104,7 @@ def tiny_library(tiny_library_dir):
 
 
 @pytest.fixture(scope="session")
-def shipped_library():
+def lib():
     """The shipped FACS library (loaded once per test session)."""
     from facs_engine.api import load_library
 
@@ -112,8 +112,8 @@ def shipped_library():
 
 
 @pytest.fixture(scope="session")
-def default_rig(shipped_library):
+def rig(lib):
     """The default face compiled against the shipped AUs (once per test session)."""
     from facs_engine.api import load_rig
 
-    return load_rig(library=shipped_library)
+    return load_rig(library=lib)

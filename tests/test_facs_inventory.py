@@ -11,8 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from facs_engine.api import load_library, load_rig
-from facs_engine.intersect import rigidly_moved, self_intersections, sphere_clearance
+from facs_engine.intersect import eye_clearance, self_intersections
 
 UPPER_FACE = [1, 2, 4, 5, 6, 7, 41, 42, 43, 44, 45, 46]
 LOWER_FACE = [9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 22, 23, 24, 25, 26, 27, 28]
@@ -21,14 +20,7 @@ INVENTORY = UPPER_FACE + LOWER_FACE + HEAD_EYES
 EMOTIONS = ["happiness", "sadness", "surprise", "fear", "anger", "disgust", "contempt"]
 
 
-@pytest.fixture(scope="module")
-def lib():
-    return load_library()
-
-
-@pytest.fixture(scope="module")
-def rig(lib):
-    return load_rig(library=lib)
+# ``lib`` and ``rig`` (the shipped library, the default face's rig) come from conftest.py.
 
 
 @pytest.fixture(scope="module")
@@ -294,24 +286,6 @@ def test_the_intersection_test_finds_a_crossing(rig):
     assert len(self_intersections(v, T)) > 0
 
 
-def _eyeballs(rig, v):
-    """(centre, radius) of each posed eyeball (a rigid copy of the rest eyeball: Kabsch fit)."""
-    out = []
-    radius = next(c.radius for c in rig.face.components.values() if c.kind == "eye")
-    for p in rig.mesh.parts:
-        if p.attach != "eye":
-            continue
-        s, e = p.vertices
-        out.append((rigidly_moved(rig.rest[s:e], v[s:e], p.pivot), radius))
-    return out
-
-
-def _eye_clearance(rig, v):
-    """Smallest distance of the skin (vertices and points on its triangles) outside an eyeball, cm."""
-    skin = v[: rig.mesh.n_skin]
-    return min(sphere_clearance(skin, rig.mesh.skin.triangles, c, r) for c, r in _eyeballs(rig, v))
-
-
 POSES = [f"AU{n}" for n in INVENTORY] + [f"expr:{e}" for e in EMOTIONS] + [
     "expr:contempt_trace", "expr:duchenne_smile", "expr:social_smile", "expr:pain", "expr:blink", "expr:yawn",
     "expr:viseme_a", "expr:viseme_o", "expr:viseme_u", "expr:viseme_m", "expr:viseme_f",
@@ -328,7 +302,7 @@ def test_no_self_intersection_and_no_skin_in_the_eyes(rig, lib, name):
     v = _posed(rig, lib, name)
     hits = self_intersections(v[: rig.mesh.n_skin], rig.mesh.skin.triangles)
     assert len(hits) == 0, f"{name}: {len(hits)} crossing triangle pairs"
-    assert _eye_clearance(rig, v) > 0.0, f"{name}: skin inside an eyeball"
+    assert eye_clearance(rig, v) > 0.0, f"{name}: skin inside an eyeball"
 
 
 def test_every_shipped_expression_is_covered(lib):

@@ -14,14 +14,7 @@ import pytest
 
 
 
-@pytest.fixture(scope="module")
-def lib(shipped_library):
-    return shipped_library
-
-
-@pytest.fixture(scope="module")
-def rig(default_rig):
-    return default_rig
+# ``lib`` and ``rig`` (the shipped library, the default face's rig) come from conftest.py.
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from facs_engine.api import load_library, load_rig
-from facs_engine.intersect import mesh_intersections, rigidly_moved, self_intersections, sphere_clearance
+from facs_engine.intersect import eye_clearance, mesh_intersections, self_intersections
 
 #: landmark: what it must do at E, per AU (with the least motion, cm; 0.2 unless given)
 EXPECT = {
@@ -41,18 +41,6 @@ COMBOS = ["AU1+AU2+AU4", "AU6+AU12+AU26", "AU10+AU15+AU27", "AU12+AU27", "AU4+AU
           "AU6+AU7+AU43", "AU12+AU25+AU26", "AU17+AU24", "AU18+AU27"]
 
 
-def eyeballs(rig, v: np.ndarray) -> list[tuple[np.ndarray, float]]:
-    """(centre, radius) of each posed eyeball: the rest centre under the eye's rigid motion (Kabsch fit)."""
-    radius = next(c.radius for c in rig.face.components.values() if c.kind == "eye")
-    out = []
-    for p in rig.mesh.parts:
-        if p.attach != "eye":
-            continue
-        s, e = p.vertices
-        out.append((rigidly_moved(rig.rest[s:e], v[s:e], p.pivot), radius))
-    return out
-
-
 def check_pose(rig, v: np.ndarray) -> dict:
     """Figures of one posed head ``v`` (V, 3): min area cm², flips, self-crossings, eye clearance cm, teeth crossings."""
     n = rig.mesh.n_skin
@@ -70,7 +58,7 @@ def check_pose(rig, v: np.ndarray) -> dict:
         "min_area": float(0.5 * np.linalg.norm(nrm, axis=1).min()),
         "flips": int((np.einsum("ij,ij->i", nrm, nrm0) < 0).sum()),
         "self": len(self_intersections(skin, T)),
-        "eye": min(sphere_clearance(skin, T, c, r) for c, r in eyeballs(rig, v)),
+        "eye": eye_clearance(rig, v),
         "teeth": teeth,
     }
 

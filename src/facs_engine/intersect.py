@@ -167,3 +167,20 @@ def rigidly_moved(rest: np.ndarray, posed: np.ndarray, point: np.ndarray) -> np.
     d = np.sign(np.linalg.det(U @ Wt))
     R = (U @ np.diag([1, 1, d]) @ Wt).T
     return my + R @ (np.asarray(point, dtype=np.float64) - mx)
+
+
+def eye_clearance(rig, vertices: np.ndarray) -> float:
+    """Smallest distance of a posed head's skin outside any of its eyeballs, cm (negative: skin inside).
+
+    rig : a compiled ``Rig`` (its mesh parts, rest positions and eye components);
+    vertices : (V, 3) the posed head. Each eyeball's centre follows the eye's rigid motion.
+    """
+    radius = next(c.radius for c in rig.face.components.values() if c.kind == "eye")
+    skin = vertices[: rig.mesh.n_skin]
+    best = np.inf
+    for p in rig.mesh.parts:
+        if p.attach == "eye":
+            s, e = p.vertices
+            centre = rigidly_moved(rig.rest[s:e], vertices[s:e], p.pivot)
+            best = min(best, sphere_clearance(skin, rig.mesh.skin.triangles, centre, radius))
+    return best
