@@ -120,3 +120,19 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.get_closest_marker("gl") is not None:
             item.add_marker(skip)
+
+
+@pytest.fixture(scope="session")
+def lib():
+    """The shipped FACS library (loaded once per test session)."""
+    from facs_engine.api import load_library
+
+    return load_library()
+
+
+@pytest.fixture(scope="session")
+def rig(lib):
+    """The default face compiled against the shipped AUs (once per test session)."""
+    from facs_engine.api import load_rig
+
+    return load_rig(library=lib)

@@ -106,3 +106,29 @@ def test_smile_timeline_is_the_papers_fig5(lib):
     frames = plan(tl, lib)
     assert len(frames) == 1 + 24  # the neutral start at t = 0, then 24 frames to the smile
     assert frames[-1] == lib.expression_aus("happiness")
+
+
+@pytest.mark.slow
+def test_the_design_check_script_passes():
+    """au_library/faces/check_default.py (the engine's own poses: flips, crossings, eyes, teeth, landmarks)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "au_library" / "faces" / "check_default.py"
+    run = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
+    assert "ALL OK" in run.stdout
+
+
+def test_default_yaml_is_what_the_design_script_writes():
+    """default.yaml is generated: it must be the design script's current output (rerun the script)."""
+    import importlib.util
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parents[1] / "au_library" / "faces"
+    spec = importlib.util.spec_from_file_location("design_default", here / "design_default.py")
+    design = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(design)
+    assert design.face_yaml() == (here / "default.yaml").read_text(encoding="utf-8"), \
+        "au_library/faces/default.yaml is stale: run python au_library/faces/design_default.py"

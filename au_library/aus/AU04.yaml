@@ -3,9 +3,9 @@ au: 4
 name: Brow Lowerer
 description: "Corrugator supercilii, depressor supercilii and procerus: lower the brows and draw them together."
 muscles:
-  corrugator_supercilii: -0.25
-  depressor_supercilii: -0.25
-  procerus: -0.2
+  corrugator_supercilii: -0.35
+  depressor_supercilii: -0.28
+  procerus: -0.3
 wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
   glabella_furrows: 1.0
   brow_bulge: 1.0

@@ -18,16 +18,19 @@ Outside a cavity's columns its rows are ordinary skin rows, spread out so no qua
 Units are centimetres; y up, z forward, x toward the face's left. Proportions follow common adult
 anthropometric norms (Farkas): see README.md in this folder.
 
-Run:  python au_library/faces/design_default.py      (numpy only; deterministic output)
+Run:  python au_library/faces/design_default.py      (numpy and ruamel.yaml; deterministic output)
 """
 
 from __future__ import annotations
 
+import io
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -165,9 +168,15 @@ def relief(x: float, y: float) -> float:
     if u < 1:
         r += h * (1 - u * u) ** 2
     r += 0.6 * _g(x, y, 1.35, -3.85, 0.45, 0.4)
-    # lips (only within the mouth's width) and the recessed mouth corner
+    # lips (only within the mouth's width) and the recessed mouth corner: each lip's rolled red
+    # bulges round its own middle, which follows the outline toward the corner (lip_outline), with
+    # a slight ridge along the vermilion border (the "white roll")
     lipw = _smooth(MOUTH_CORNER_X + 0.35, MOUTH_CORNER_X - 0.6, x)
-    r += lipw * (0.42 * _g(0, y, 0, -6.65, 1, 0.45) + 0.32 * _g(0, y, 0, -7.7, 1, 0.42))
+    up, lo = lip_outline(min(x, MOUTH_CORNER_X))
+    ys = stomion_y(min(x, MOUTH_CORNER_X))
+    r += lipw * (0.42 * _g(0, y, 0, ys + 0.55 * up, 1, 0.25 + 0.25 * up)
+                 + 0.34 * _g(0, y, 0, ys - 0.6 * lo, 1, 0.22 + 0.25 * lo)
+                 + 0.05 * _g(0, y, 0, ys + up, 1, 0.07) + 0.04 * _g(0, y, 0, ys - lo, 1, 0.07))
     r -= 0.25 * _g(x, y, MOUTH_CORNER_X, Y_STOMION, 0.55, 0.55)
     # philtrum groove
     r -= 0.08 * _g(x, y, 0, -5.7, 0.35, 0.6)
@@ -257,12 +266,14 @@ def row_heights(thetas: np.ndarray) -> np.ndarray:
 #            thickness of the shell outside the eyeball, cm). None = the margin's angle.
 EYE_SHELL = [
     ("lid_sulcus", 70.0, 0.62), ("lid_upper", 52.0, 0.36), ("lid_pretarsal", "mu+13", 0.17),
-    ("lid_margin_upper", "mu", 0.07),
+    # the upper margin sits a little further off the globe than the lower one, so a closed upper lid
+    # lies just in front of the lower margin and hides the globe completely (no slit of sclera)
+    ("lid_margin_upper", "mu", 0.11),
     # the socket rows lie well off the globe (they are hidden), so a closing lid that turns them
     # about the eye centre keeps every chord between them outside the eyeball
     ("socket_u1", 56.0, 0.16), ("socket_u2", 112.0, 0.45), ("socket_back", 180.0, 0.7),
     ("socket_l2", -115.0, 0.45), ("socket_l1", -58.0, 0.16),
-    ("lid_margin_lower", "ml", 0.07), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
+    ("lid_margin_lower", "ml", 0.06), ("lid_lower", "ml-14", 0.22), ("lid_cheek", -58.0, 0.47),
 ]
 
 
@@ -333,8 +344,12 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
         ys = stomion_y(FACE_COL_X[j])
         S = skin_point(thetas[j], ys)
         f = max(0.0, 1 - (S[0] / xc) ** 2) ** 0.4 if j < COL["mouth_corner"] else 0.0   # full depth well out to the sides
+        up, lo = lip_outline(FACE_COL_X[j])
+        up0, lo0 = lip_outline(0.0)
         for name, mid, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_CORNER):
-            dy = cor[0] + f * (mid[0] - cor[0])
+            # the inner lip behind the red is as tall as the red above it: it tapers with the outline
+            k = {"mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
+            dy = cor[0] + f * (k * mid[0] - cor[0])
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
 
@@ -354,9 +369,40 @@ def build_nose(P: np.ndarray, thetas: np.ndarray) -> None:
         P[ROW["nostril_out"], j] = curve(0.75) + (0.0, 0.55 * depth, 0.0)
 
 
+def lip_outline(x: float) -> tuple[float, float]:
+    """Heights of the upper and lower vermilion borders above / below the lip line at x (cm).
+
+    The upper border has a cupid's bow: two peaks about 0.55 cm off the midline with the philtral
+    dip between them; both lips taper toward the corner (the red narrows to ~1.2 mm), the lower lip
+    fuller than the upper, as in adult norms (upper red ~0.8-0.9 cm, lower ~1 cm at the midline)."""
+    u = min(abs(x) / MOUTH_CORNER_X, 1.0)
+    taper_u = (1 - u ** 2) ** 0.75
+    taper_l = (1 - u ** 2) ** 0.4
+    bow = 0.1 * math.exp(-((x - 0.55) / 0.32) ** 2) - 0.06 * math.exp(-(x / 0.2) ** 2)
+    up = 0.18 + (0.68 + bow) * taper_u
+    lo = 0.3 + 0.4 * taper_l
+    return up, lo
+
+
+def _lip_rows(Y: np.ndarray) -> None:
+    """Shape the vermilion rows in the mouth's columns after lip_outline (the lips' red outline)."""
+    for j in MOUTH_COLS:
+        x = FACE_COL_X[j]
+        ys = stomion_y(x)
+        up, lo = lip_outline(x)
+        Y[ROW["upper_lip_border"], j] = ys + up
+        Y[ROW["upper_vermilion"], j] = ys + 0.06 + 0.45 * (up - 0.06)
+        Y[ROW["lower_vermilion"], j] = ys - lo
+    # the columns just outside the corner blend back to the rows' own heights
+    for j, w in ((COL["mouth_corner"] + 1, 0.5), (COL["mouth_corner"] + 2, 0.2)):
+        for name in ("upper_lip_border", "upper_vermilion"):
+            Y[ROW[name], j] = w * Y[ROW[name], COL["mouth_corner"]] + (1 - w) * Y[ROW[name], j]
+
+
 def build_lattice() -> tuple[np.ndarray, np.ndarray]:
     thetas = column_angles()
     Y = row_heights(thetas)
+    _lip_rows(Y)
     P = np.zeros((N_ROWS, M_COLS, 3))
     for i in range(N_ROWS):
         for j in range(M_COLS):
@@ -446,7 +492,7 @@ def _inward(p, depth: float) -> list[float]:
     return _r(p - depth * d / np.linalg.norm(d))
 
 
-def muscles(P: np.ndarray) -> dict:
+def muscles_of(P: np.ndarray) -> dict:
     def at(row: str, col: int) -> np.ndarray:
         return P[ROW[row], col]
 
@@ -503,7 +549,7 @@ def muscles(P: np.ndarray) -> dict:
         "fibres": [fib(dao, corner)],
         "max_stretch": 0.2, "radius": 2.0, "block": block("upper_lip_border", "chin", 2, 14)}
     # ---- the rest of the FACS inventory ------------------------------------------------------
-    # Eyelids (AU5, 7, 41-46, 63/64): the lids turn about the eyeball centre (facs_engine/actuators/eyelid.py),
+    # Eyelids (AU5, 7, 41-46, 63/64): the lids turn about the eyeball centre (plugins/eyelid.py),
     # so the lid slides over the globe instead of cutting into it. Row weights run from the block's
     # first row: the tarsal plate, the margin and the conjunctiva behind it turn rigidly (1.0), the
     # lid skin toward the brow / cheek and the socket behind the globe follow less.
@@ -517,7 +563,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU5 (c < 0: raises the upper lid by angle_deg); AU41 (c > 0: relaxation, the lid droops).
     mus["levator_palpebrae"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.6, "radius": 1.3, "block": upper,
-        "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 14.0,
+        "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 20.0,
                    "row_weights": [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}}
     # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid).
     mus["orbicularis_oculi_palpebral_lower"] = {
@@ -528,7 +574,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
     mus["orbicularis_oculi_palpebral"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
-        "params": {"lid": "upper", **lid_common, "mode": "aperture", "fraction": 1.0,
+        "params": {"lid": "upper", **lid_common, "gap": 0.008, "mode": "aperture", "fraction": 1.0,
                    "row_weights": [0.08, 0.3, 0.62, 1.0, 1.0, 1.0, 0.85, 0.5]}}
     # AU9: levator labii superioris alaeque nasi, from the frontal process of the maxilla beside the
     # nasal root down to the nose wing and the upper lip beside it; nasalis bulges the side of the
@@ -553,7 +599,7 @@ def muscles(P: np.ndarray) -> dict:
     # AU14: buccinator, from the alveolar processes at the molars forward to the modiolus: pulls
     # the corner back into the cheek (the dimple).
     mus["buccinator"] = {
-        "fibres": [fib(corner + (1.1, 0.0, -1.9), corner)],
+        "fibres": [fib(corner + (0.55, 0.1, -2.0), corner)],
         "max_stretch": 0.2, "radius": 1.3, "block": block("upper_lip", "mentolabial", 3, 14)}
     # AU16: depressor labii inferioris, from the oblique line of the mandible up to the lower lip.
     mus["depressor_labii_inferioris"] = {
@@ -576,7 +622,7 @@ def muscles(P: np.ndarray) -> dict:
     mus["platysma"] = {
         "fibres": [fib(_inward(at("submental_1", 8), 0.4), corner)],
         "max_stretch": 0.2, "radius": 2.0, "block": block("upper_vermilion", "menton", 1, 16)}
-    # AU18/22/23/24/28: orbicularis oris as Waters' elliptical sphincter (facs_engine/actuators/sphincter.py),
+    # AU18/22/23/24/28: orbicularis oris as Waters' elliptical sphincter (plugins/sphincter.py),
     # centred on the lip contact at the midline. The main ring tightens toward the lip line and
     # narrows the mouth (c < 0; c > 0 relaxes it: lips part, AU25); the marginal part on the red of
     # the lips rolls them in and back (c < 0, AU28) or everts and pushes them out (c > 0, AU22);
@@ -589,10 +635,10 @@ def muscles(P: np.ndarray) -> dict:
         "block": lips, "params": {"semi_axes": [3.8, 1.9, 2.5], "gain": [0.28, 0.55, 0.0], "push": [0.0, 0.0, -0.05]}}
     mus["orbicularis_oris_marginalis"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 1.0, "radius": 3.0,
-        "block": lips, "params": {"semi_axes": [3.1, 1.25, 1.4], "gain": [0.08, 0.6, 0.0], "push": [0.0, 0.0, -0.38]}}
+        "block": lips, "params": {"semi_axes": [4.0, 2.0, 0.9], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
     mus["incisivii"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
-        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.6, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
+        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
     for v in mus.values():
         v.setdefault("side", "bilateral")
     return mus
@@ -601,87 +647,101 @@ def muscles(P: np.ndarray) -> dict:
 # --------------------------------------------------------------------------------------------
 # Output
 # --------------------------------------------------------------------------------------------
-def _fmt(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, float):
-        return repr(round(v, 3))
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_fmt(a) for a in v) + "]"
+def _leafy(v) -> bool:
+    """Written on one line (flow style): a scalar, a list of scalars or of such lists, a dict of those."""
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{k}: {_fmt(a)}" for k, a in v.items()) + "}"
-    return str(v)
+        return all(not isinstance(a, dict) and _leafy(a) for a in v.values())
+    if isinstance(v, (list, tuple)):
+        return all(not isinstance(a, (list, tuple)) or all(not isinstance(b, (list, tuple, dict)) for b in a) for a in v) \
+            and not any(isinstance(a, dict) for a in v)
+    return True
 
 
-def _emit(d: dict, indent: int = 0) -> list[str]:
-    out = []
-    pad = "  " * indent
-    for k, v in d.items():
-        if isinstance(v, dict) and v and any(isinstance(a, (dict, list)) for a in v.values()) and k not in ("block", "place"):
-            out.append(f"{pad}{k}:")
-            out += _emit(v, indent + 1)
-        elif isinstance(v, list) and v and isinstance(v[0], dict):
-            out.append(f"{pad}{k}:")
-            out += [f"{pad}  - {_fmt(a)}" for a in v]
-        else:
-            out.append(f"{pad}{k}: {_fmt(v)}")
-    return out
+def _node(v):
+    """Plain data -> ruamel.yaml nodes: leafy dicts and short lists in flow style, the rest as blocks."""
+    if isinstance(v, dict):
+        out = CommentedMap((k, _node(a)) for k, a in v.items())
+        if _leafy(v):
+            out.fa.set_flow_style()
+        return out
+    if isinstance(v, (list, tuple)):
+        out = CommentedSeq(_node(a) for a in v)
+        if _leafy(v):
+            out.fa.set_flow_style()
+        return out
+    if isinstance(v, (float, np.floating)):
+        return round(float(v), 3)
+    if isinstance(v, np.integer):
+        return int(v)
+    return v
 
 
-def face_yaml() -> str:
+HEADER = """GENERATED by au_library/faces/design_default.py -- do not edit by hand:
+change the design script and rerun `python au_library/faces/design_default.py`.
+The default head: a layered regular lattice (Zhan et al. 1998, s1.1), designed half x >= 0,
+{n} layers (rows) from the crown down x {m} points (cols), front midline col 0, back midline col {last}.
+Row and column roles: see README.md beside this file."""
+
+
+def face_document() -> CommentedMap:
+    """The face file as ruamel.yaml's commented tree (data, flow styles and comments)."""
     P, thetas = build_lattice()
     lm = landmarks(P, thetas)
     n, m, _ = P.shape
-    lines = [
-        "# GENERATED by au_library/faces/design_default.py -- do not edit by hand:",
-        "# change the design script and rerun `python au_library/faces/design_default.py`.",
-        "# The default head: a layered regular lattice (Zhan et al. 1998, s1.1), designed half x >= 0,",
-        f"# {n} layers (rows) from the crown down x {m} points (cols), front midline col 0, back midline col {m - 1}.",
-        "# Row and column roles: see README.md beside this file.",
-        "schema_version: 1",
-        "face: default",
-        "description: >-",
-        "  Default adult head, about 23 cm crown to chin, with eye sockets, nostrils and mouth",
-        "  modelled as folds of the lattice sheet; eyes and teeth as components.",
-        "unit: cm",
-        "lattice:",
-        f"  crown: {_fmt(list(CROWN))}",
-        f"  creases: [{ROW['lid_margin_upper']}]   # the upper-lid margin (its normals stay sharp)",
-        "  rows:",
-    ]
+    rows = CommentedSeq()
     for i in range(n):
-        pts = ", ".join(_fmt(_r(P[i, j])) for j in range(m))
-        lines.append(f"    # {i} {ROWS[i][0]}")
-        lines.append(f"    - [{pts}]")
-    lines.append("landmarks:")
-    for k, (r, c) in lm.items():
-        lines.append(f"  {k}: {{row: {r}, col: {c}}}")
-    lines.append("components:")
-    lines += _emit(components(P), 1)
-    lines.append("skin_materials:   # the red of the lips: upper border to lower vermilion, out to the mouth corner")
-    lines.append(f"  lips: [{{rows: [{ROW['upper_lip_border']}, {ROW['lower_vermilion']}], cols: [0, {COL['mouth_corner']}]}}]")
-    lines.append("jaw:")
-    lines += _emit(jaw(P, thetas, lm), 1)
-    lines.append("neck:")
-    lines.append(f"  pivot: {_fmt(list(NECK_PIVOT))}")
-    lines.append("muscles:")
-    for name, mu in muscles(P).items():
-        lines.append(f"  {name}:")
-        if mu.get("kind", "linear") != "linear":
-            lines.append(f"    kind: {mu['kind']}")
-        lines.append(f"    side: {mu['side']}")
-        lines.append("    fibres:")
-        for f in mu["fibres"]:
-            lines.append(f"      - {{bone: {_fmt(f['bone'])}, skin: {_fmt(f['skin'])}}}")
-        lines.append(f"    max_stretch: {_fmt(mu['max_stretch'])}")
-        lines.append(f"    radius: {_fmt(mu['radius'])}")
-        b = mu["block"]
-        lines.append(f"    block: {{rows: {_fmt(b['rows'])}, cols: {_fmt(b['cols'])}}}   "
-                     f"# rows {ROWS[b['rows'][0]][0]}..{ROWS[b['rows'][1]][0]}")
+        row = CommentedSeq(CommentedSeq(_r(P[i, j])) for j in range(m))
+        for pt in row:
+            pt.fa.set_flow_style()
+        row.fa.set_flow_style()
+        rows.append(row)
+        rows.yaml_set_comment_before_after_key(i, before=f"{i} {ROWS[i][0]}", indent=4)
+    lattice = CommentedMap([("crown", _node(list(CROWN))), ("creases", _node([ROW["lid_margin_upper"]])), ("rows", rows)])
+    lattice.yaml_add_eol_comment("the upper-lid margin (its normals stay sharp)", "creases")
+    muscles = CommentedMap()
+    for name, mu in muscles_of(P).items():
+        entry = {"kind": mu["kind"]} if mu.get("kind", "linear") != "linear" else {}
+        entry.update(side=mu["side"], fibres=mu["fibres"], max_stretch=mu["max_stretch"], radius=mu["radius"],
+                     block=mu["block"])
         if mu.get("params"):
-            lines.append(f"    params: {_fmt(mu['params'])}")
-    lines += default_appearance.appearance_lines(ROW, COL)  # colour and wrinkle maps: a separate module
-    return "\n".join(lines) + "\n"
+            entry["params"] = mu["params"]
+        node = _node(entry)
+        b = mu["block"]
+        node.yaml_add_eol_comment(f"rows {ROWS[b['rows'][0]][0]}..{ROWS[b['rows'][1]][0]}", "block")
+        muscles[name] = node
+    lips = [{"rows": [ROW["upper_lip_border"], ROW["lower_vermilion"]], "cols": [0, COL["mouth_corner"]]}]
+    doc = CommentedMap([
+        ("schema_version", 1),
+        ("face", "default"),
+        ("description", "Default adult head, about 23 cm crown to chin, with eye sockets, nostrils and mouth "
+                        "modelled as folds of the lattice sheet; eyes and teeth as components."),
+        ("unit", "cm"),
+        ("lattice", lattice),
+        ("landmarks", _node({k: {"row": r, "col": c} for k, (r, c) in lm.items()})),
+        ("components", _node(components(P))),
+        ("skin_materials", _node({"lips": lips})),
+        ("jaw", _node(jaw(P, thetas, lm))),
+        ("neck", _node({"pivot": list(NECK_PIVOT)})),
+        ("muscles", muscles),
+    ])
+    doc["landmarks"].fa.set_block_style()
+    doc["components"].fa.set_block_style()
+    doc["skin_materials"].fa.set_block_style()
+    doc["neck"].fa.set_block_style()
+    doc.yaml_add_eol_comment("the red of the lips: upper border to lower vermilion, out to the mouth corner", "skin_materials")
+    doc.yaml_set_start_comment(HEADER.format(n=n, m=m, last=m - 1))
+    return doc
+
+
+def face_yaml() -> str:
+    """The face file's text (ruamel.yaml's emitter; rows on one line each)."""
+    yaml = YAML()
+    yaml.width = 1 << 16
+    yaml.indent(mapping=2, sequence=4, offset=2)
+    buf = io.StringIO()
+    yaml.dump(face_document(), buf)
+    # Colour and wrinkle maps: a separate module, written as its own text (comments and layout kept).
+    return buf.getvalue() + "\n".join(default_appearance.appearance_lines(ROW, COL)) + "\n"
 
 
 def main() -> None:
