@@ -134,6 +134,12 @@ class ObjSequence(Backend):
     Options = ObjOptions
     options: ObjOptions
 
+    @classmethod
+    def estimate_bytes(cls, options: BaseModel, info: SequenceInfo) -> int:
+        # ~12 bytes a number at the default precision: v (3), vn (3), vt (2) per vertex, f 9 per triangle.
+        per_frame = 12 * (8 * len(info.mesh.rest) + 9 * len(info.mesh.triangles))
+        return per_frame * info.frame_count
+
     def __init__(self, options: BaseModel, out: Path | None):
         super().__init__(options, out)
         self._started = False

@@ -98,7 +98,7 @@ def test_schema_command(tmp_path, capsys):
 
 def test_python_dash_m_entry_point(tmp_path):
     r = subprocess.run([sys.executable, "-m", "facs_engine", "render", "nothing_like_this"], capture_output=True, text=True)
-    assert r.returncode == 1
+    assert r.returncode == 2
     assert r.stderr.startswith("facs-engine: error: unknown target") and "Traceback" not in r.stderr
 
 

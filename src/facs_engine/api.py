@@ -78,8 +78,13 @@ def render(
         # Every AU the frames use must be posable before the back end writes anything.
         rig.check_aus({ref for state in resolved.plan.key_states() for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
+    if cls.writes_files:  # refuse an output that cannot be written before anything is
+        from .output_paths import check_output_folder
+
+        check_output_folder(out_path)
     poser = FramePoser(rig, library)
     info = poser.info(resolved.name, resolved.fps, len(resolved.plan))
+    _check_output_size(cls, opts, info)
     bar = Progress(len(resolved.plan), f"{backend} {resolved.name}") if progress else None
 
     def frames():
@@ -97,6 +102,16 @@ def render(
     # A back end that writes no files (the viewer, a printer) has no output folder to report.
     written = out_path if cls.writes_files else None
     return RenderResult(count, written, resolved, [*resolved.warnings, *poser.clamps.lines(rig, count)])
+
+
+def _check_output_size(cls, opts, info) -> None:
+    """Refuse, before anything is written, a render whose estimated output is over ``output_gb``."""
+    from .limits import how_to_raise, limits
+
+    estimate = cls.estimate_bytes(opts, info)
+    if estimate is not None and estimate > limits().output_gb * 2**30:
+        gb = estimate / 2**30
+        raise FacsError(f"{cls.name}: {info.frame_count:,} frames would write about {gb:.1f} GiB {how_to_raise('output_gb', float(int(gb) + 1))}")
 
 
 def _is_live(target: str | Path | None) -> bool:

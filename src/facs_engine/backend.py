@@ -38,6 +38,12 @@ class Backend:
         self.options = options
         self.out = out
 
+    @classmethod
+    def estimate_bytes(cls, options: BaseModel, info: SequenceInfo) -> int | None:
+        """About how many bytes a render of ``info`` writes (None: unknown). Checked against the
+        ``output_gb`` limit before :meth:`start`, so a typo cannot fill a disk."""
+        return None
+
     def start(self, info: SequenceInfo) -> None:
         """Called once before the first frame."""
 

@@ -37,6 +37,8 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="facs-engine", description="Animate a human face from FACS action units.")
     p.add_argument("--version", action="version", version=f"facs-engine {__version__}")
     p.add_argument("--plugins-dir", action="append", default=[], metavar="DIR", help="load plugins from *.py in DIR")
+    p.add_argument("--limit", action="append", default=[], metavar="NAME=VALUE",
+                   help="raise or lower a limit: file_mb, depth, based_on, seconds, frames, output_gb, points (CONVENTIONS.md)")
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("render", help="render a timeline, an expression or inline AUs to a back end")
@@ -68,12 +70,35 @@ def _parser(plugins=None) -> argparse.ArgumentParser:
     return p
 
 
+#: Exit status of a bug (BSD sysexits' EX_SOFTWARE): not the user's fault, and said so.
+EXIT_BUG = 70
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    # Plugins (and --plugins-dir) first: they may add subcommands.
+    """The command line. Exit status: 0 done, 2 a user error (one line per problem, nothing written),
+    70 a bug (with its traceback), 130 interrupted, 141 the reader of the output went away."""
+    # Plugins (and --plugins-dir) first: they may add subcommands. --limit applies to everything.
     pre = argparse.ArgumentParser(add_help=False)
     pre.add_argument("--plugins-dir", action="append", default=[])
+    pre.add_argument("--limit", action="append", default=[])
     known, _ = pre.parse_known_args(argv)
+    if not known.limit:
+        return _main(argv, known)
+    from .limits import limits, set_limits
+
+    before = limits()
+    try:  # --limit holds for this command only (main may be called again in one process, as tests do)
+        return _main(argv, known)
+    finally:
+        set_limits(before)
+
+
+def _main(argv: Sequence[str] | None, known: argparse.Namespace) -> int:
     try:
+        if known.limit:
+            from .limits import limits, set_limits, with_settings
+
+            set_limits(with_settings(limits(), ",".join(known.limit)))
         plugins = _plugins(known.plugins_dir)
         try:
             args = _parser(plugins).parse_args(argv)
@@ -95,6 +120,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader went away (`facs-engine list aus | head`): stop quietly
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so the exit's flush cannot fail
         return 141
+    except OSError as exc:  # the file system refused: a full disk, a read-only or vanished folder
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"facs-engine: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except Exception:  # anything else is ours: say so, with what a bug report needs
+        import traceback
+
+        traceback.print_exc()
+        print("facs-engine: internal error (a bug, not a problem with your input): please report the traceback above",
+              file=sys.stderr)
+        return EXIT_BUG
 
 
 def _plugins(folders):
@@ -131,8 +167,13 @@ def _run(args, plugins) -> int:
     if args.command == "validate":
         from .library import Library
 
-        lib = Library.load(args.paths, actuator_kinds=plugins.actuator_kinds())
-        user = [f for f in lib.files if any(_under(f, p) for p in args.paths)]
+        kinds = plugins.actuator_kinds()
+        lib = Library.load(args.paths, actuator_kinds=kinds)
+        # Every face must also compile (what render does next), so validate passes only what renders.
+        problems = lib.compile_problems(kinds)
+        if problems:
+            raise DataError(problems)
+        user = {f.resolve() for f in lib.files if any(_under(f, p) for p in args.paths)}
         print(f"ok: {len(user)} file(s) valid")
         return 0
     if args.command == "list":

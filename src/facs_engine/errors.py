@@ -7,9 +7,20 @@ from pathlib import Path
 
 
 class FacsError(Exception):
-    """A user error: bad input, a missing name, a back end that cannot run. Printed without a traceback."""
+    """A user error: bad input, a missing name, a path that cannot be written, a back end that cannot
+    run. The CLI prints it as one line (no traceback) and exits with status 2; anything else that
+    escapes is a bug, reported as one (status 70)."""
 
-    exit_code = 1
+    exit_code = 2
+
+
+class CompileError(FacsError):
+    """A face that validates but cannot be compiled into a rig; ``loc`` is the field it comes from
+    (e.g. ``("muscles", "orbicularis_oris", "params")``) so ``validate`` can locate it."""
+
+    def __init__(self, message: str, loc: tuple = ()):
+        super().__init__(message)
+        self.loc = loc
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Generic, Iterable, TypeVar
 from pydantic import BaseModel
 
 from .checks import face_findings
-from .errors import DataError, FacsError, Problem
+from .errors import CompileError, DataError, FacsError, Problem
 from .limits import how_to_raise, limits
 from .intensity import AURef, parse_au_ref
 from .models.action_unit import ActionUnit
@@ -174,6 +174,29 @@ class Library:
         table[key] = entry
 
     # -- cross-references ------------------------------------------------------------------------
+    def compile_problems(self, actuator_kinds: dict | None = None) -> list[Problem]:
+        """Problems that only compiling shows: each face is compiled against the library's AUs as
+        render would (subdivision, every actuator kind's own use of its params), numpy's warnings
+        counted as problems. ``validate`` runs it, so what it passes renders."""
+        import warnings
+
+        from .rig import Rig
+
+        out: list[Problem] = []
+        for name, e in sorted(self.faces.items()):
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("error", RuntimeWarning)
+                    Rig(e.model, self.action_units(), actuator_kinds)
+            except CompileError as exc:
+                out.append(e.problem(exc.loc, str(exc)))
+            except FacsError as exc:
+                loc = ("subdivision",) if e.model.subdivision else ("face",)
+                out.append(e.problem(loc, f"face {name!r} does not compile: {exc}"))
+            except RuntimeWarning as exc:
+                out.append(e.problem(("face",), f"face {name!r}: a numerical problem while compiling ({exc}): degenerate geometry or parameters"))
+        return out
+
     def check(self, actuator_kinds: dict | None = None) -> list[Problem]:
         """Every problem that spans files: unknown names, out-of-range weights, reference cycles."""
         out: list[Problem] = []

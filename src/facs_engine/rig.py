@@ -14,7 +14,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .actuators.base import ActuatorContext, FibreForm, FieldForm, NonlinearForm
-from .errors import FacsError
+from .errors import CompileError, FacsError
 from .face_mesh import FaceMesh, build_face_mesh
 from .intensity import AURef, parse_au_list
 from .jaw import JawRig
@@ -114,7 +114,10 @@ class Rig:
                 lower.append(-1.0)
                 upper.append(mu.max_stretch)
                 self._base_index.setdefault(mname, []).append((k, side))
-                form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params, face, topo))
+                try:
+                    form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params, face, topo))
+                except (ValueError, IndexError, KeyError) as exc:  # the kind refused its params on this face
+                    raise CompileError(f"muscle {mname}: {exc}", ("muscles", mname, "params")) from None
                 if isinstance(form, FibreForm):
                     # Fibres of one muscle share its c, so their fields sum into one operator column.
                     fld = np.asarray(form.weights, dtype=np.float64) @ np.asarray(form.vectors, dtype=np.float64)

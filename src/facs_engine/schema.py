@@ -26,7 +26,9 @@ def schemas() -> dict[str, str]:
 
 def write_schemas(folder: str | Path) -> list[Path]:
     """Write every schema into ``folder``; returns the paths written."""
-    folder = Path(folder)
+    from .output_paths import check_output_folder
+
+    folder = check_output_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     for name, text in schemas().items():

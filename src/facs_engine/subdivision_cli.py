@@ -73,7 +73,9 @@ def run_subdivide(args) -> int:
         raise FacsError("subdivide needs --rows I1:I2, --cols J1:J2, or both")
     if not 1 <= args.levels <= 6:
         raise FacsError(f"--levels {args.levels}: must be 1..6")
-    out = Path(args.out)
+    from .output_paths import check_output_file
+
+    out = check_output_file(args.out, "-o")
     name = args.name or out.stem
     if not _NAME.match(name):
         raise FacsError(f"face name {name!r} (from {'--name' if args.name else 'the output file name'}): use letters, digits, _ . -")

@@ -121,10 +121,22 @@ def resolve_target(
 
         aus = parse_au_list(target)
         return Target("_".join(str(k) for k in aus), Plan.still(aus), fps or DEFAULT_FPS, "aus")
+    if _looks_like_an_au_attempt(target):  # "AU6+AU6", "L12:1.5": say what is wrong with the AUs
+        try:
+            parse_au_list(target)
+        except ValueError as exc:
+            raise FacsError(f"target {target!r}: {exc}") from None
     names = list(library.timelines) + list(library.expressions)
     raise FacsError(
         f"unknown target {target!r}: not a timeline, an expression, a file or inline AUs" + did_you_mean(target, names)
     )
+
+
+def _looks_like_an_au_attempt(text: str) -> bool:
+    """Inline AUs with a mistake, rather than a misspelt name: starts like an AU reference."""
+    import re
+
+    return bool(re.match(r"^\s*[LR]?(AU)?\d", text, re.I)) or "+" in text
 
 
 def with_file(library: Library, path: Path) -> Library:

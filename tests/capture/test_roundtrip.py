@@ -52,13 +52,13 @@ def test_bad_capture_option_writes_nothing(tmp_path, capsys):
     p = tmp_path / "t.csv"
     p.write_text("time,AU12\n0,0.5\n")
     rc = main(["render", str(p), "--out", str(tmp_path / "o"), "--capture", "smooth=kalman"])
-    assert rc == 1 and not (tmp_path / "o").exists()
+    assert rc == 2 and not (tmp_path / "o").exists()
     assert "--capture smooth" in capsys.readouterr().err
 
 
 def test_table_format_option(tmp_path):
     p = tmp_path / "both.csv"
     p.write_text("time,timestamp,AU01_r,AU12\n0,0,5,0.5\n0.1,0.1,5,0.5\n")
-    assert main(["render", str(p), "--out", str(tmp_path / "x"), "--quiet"]) == 1
+    assert main(["render", str(p), "--out", str(tmp_path / "x"), "--quiet"]) == 2
     assert main(["render", str(p), "--out", str(tmp_path / "g"), "--quiet", "--table-format", "generic"]) == 0
     assert manifest(tmp_path / "g")["frames"][0]["intensities"] == {"AU12": 0.5}

@@ -38,7 +38,7 @@ from .base import ActuatorContext, ActuatorKind, NonlinearForm
 
 
 class EyelidParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     lid: Literal["upper", "lower"] = Field(description="which lid; it closes downward (upper) or upward (lower)")
     margin: str | int = Field(description="this lid's margin: a landmark name on it (its row is used) or a row index")
@@ -64,6 +64,8 @@ def _eye_centre(ctx: ActuatorContext, p: EyelidParams) -> np.ndarray:
         eyes = {k: v for k, v in comps.items() if getattr(v, "kind", None) == "eye"}
         if not eyes:
             raise ValueError(f"{ctx.name}: eyelid actuator needs an eye component or params.centre")
+        if p.eye is not None and p.eye not in eyes:
+            raise ValueError(f"{ctx.name}: no eye component {p.eye!r} (eyes: {', '.join(eyes)})")
         comp = eyes[p.eye] if p.eye is not None else next(iter(eyes.values()))
         c = np.asarray(comp.place.translate, dtype=np.float64)
     if ctx.side == "R":
@@ -73,6 +75,9 @@ def _eye_centre(ctx: ActuatorContext, p: EyelidParams) -> np.ndarray:
 
 def _row(ctx: ActuatorContext, ref: str | int) -> int:
     if isinstance(ref, int):
+        n = len(ctx.face.lattice.rows)
+        if not 0 <= ref < n:
+            raise ValueError(f"{ctx.name}: margin row {ref} is outside rows 0..{n - 1}")
         return ref
     landmarks = getattr(ctx.face, "landmarks", {}) or {}
     if ref not in landmarks:

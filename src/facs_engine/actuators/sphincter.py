@@ -23,6 +23,8 @@ The field is linear in ``c`` and fixed by the rest positions, so the kind return
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -31,10 +33,13 @@ from .base import ActuatorContext, ActuatorKind, FieldForm
 Vec3 = tuple[float, float, float]
 
 
-class SphincterParams(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+PositiveVec3 = tuple[Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)], Annotated[float, Field(gt=0)]]
 
-    semi_axes: Vec3 = Field(description="half-widths (x, y, z) of the elliptical falloff region, cm")
+
+class SphincterParams(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    semi_axes: PositiveVec3 = Field(description="half-widths (x, y, z) of the elliptical falloff region, cm; each > 0")
     gain: Vec3 = Field((0.0, 0.0, 0.0), description="share of the way to the centre per axis at c = -1")
     push: Vec3 = Field((0.0, 0.0, 0.0), description="uniform shift at the centre at c = -1, cm (x mirrored on .R)")
     centre: Vec3 | None = Field(None, description="centre on the designed side (default: the first fibre's skin point)")
