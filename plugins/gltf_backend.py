@@ -57,6 +57,13 @@ class GltfBackend(Backend):
         mode: Literal["auto", "animation", "pose", "rest"] = "auto"
         names: Literal["facs", "arkit"] = "facs"
 
+    @classmethod
+    def check_output(cls, out: Path) -> None:
+        # --out is the file itself (x.glb) or the folder to write <name>.glb into.
+        from facs_engine.output_paths import check_output_file, check_output_folder
+
+        (check_output_file if out.suffix.lower() in (".glb", ".gltf") else check_output_folder)(out)
+
     def start(self, info: SequenceInfo) -> None:
         if info.rig is None:
             raise FacsError("backend gltf: the sequence carries no rig (SequenceInfo.rig) to export")

@@ -79,9 +79,7 @@ def render(
         rig.check_aus({ref for state in resolved.plan.key_states() for ref, v in state.items() if v})
     out_path = Path(out) if out is not None else Path("out") / resolved.name
     if cls.writes_files:  # refuse an output that cannot be written before anything is
-        from .output_paths import check_output_folder
-
-        check_output_folder(out_path)
+        cls.check_output(out_path)
     poser = FramePoser(rig, library)
     info = poser.info(resolved.name, resolved.fps, len(resolved.plan))
     _check_output_size(cls, opts, info)

@@ -39,6 +39,14 @@ class Backend:
         self.out = out
 
     @classmethod
+    def check_output(cls, out: Path) -> None:
+        """Refuse, before anything is written, an ``out`` this back end cannot write (default: a
+        folder that exists writable or can be made). A back end writing one file overrides it."""
+        from .output_paths import check_output_folder
+
+        check_output_folder(out)
+
+    @classmethod
     def estimate_bytes(cls, options: BaseModel, info: SequenceInfo) -> int | None:
         """About how many bytes a render of ``info`` writes (None: unknown). Checked against the
         ``output_gb`` limit before :meth:`start`, so a typo cannot fill a disk."""
