@@ -7,16 +7,20 @@
 * Gouraud shading by default (the paper's): lighting per vertex in the vertex shader, colours
   interpolated; ``shading="phong"`` lights per fragment instead (``shaders/lighting.glsl``).
 * Materials by triangle range (skin, sclera, iris with the mesh's iris colours, pupil, teeth); colours
-  are given in sRGB, lit in linear light, and encoded to sRGB once at the end (after the MSAA resolve
-  and the supersampling box filter, both done in linear light).
+  are given in sRGB and lit in linear light.
+* Anti-aliasing (``aa``): ``fxaa`` (the default) lights, encodes to sRGB in the shader (per vertex for
+  Gouraud, per fragment for Phong) and writes a plain 8-bit image that a post-process pass
+  (``shaders/fxaa.frag.glsl``) smooths; on a CPU rasteriser that costs a fraction of multisampling.
+  ``msaa`` (``samples`` per pixel) and ``supersample`` > 1 keep the scene in linear light in an sRGB
+  target, resolve and box-filter there and encode once at the end. ``none``: the encoded image as drawn.
 * Cavities: the ambient-occlusion bake of :mod:`.occlusion`, per vertex. Back faces are lit two-sided
   but tinted a dark mouth red, so looking into the head through an opening never shows bright skin.
 * Cameras: :mod:`.camera` (the paper's four views and the 2x2 ``four`` layout).
 
-The passes, in order: ``render`` draws the scene into ``fbo_scene`` (MSAA when ``samples``) and
-resolves it into the linear texture ``tex_linear``; ``present`` box-filters and encodes that into a
-target (the offscreen ``fbo_out`` that ``read`` reads, or a window). A later pass (a post-process
-anti-aliasing filter, say) fits between the two.
+The passes, in order: ``render`` draws the scene into ``fbo_scene`` (MSAA when ``aa=msaa``) and
+resolves it into the texture ``tex_scene``; ``present`` filters that (FXAA, or the box filter and
+encoding) into a target: the offscreen ``fbo_out``, written upside down so that reading it back gives
+the top row first with no copy, or a window. ``read`` = ``present`` + ``read_pixels``.
 
 moderngl is imported lazily (by :mod:`.context`), so importing this module needs no GL.
 """
@@ -46,6 +50,7 @@ WIRE_COLOR = (0.08, 0.10, 0.16)
 
 _GL_SRGB8_ALPHA8 = 0x8C43
 _GL_FRAMEBUFFER_SRGB = 0x8DB9
+_GL_RGBA8 = 0x8058
 
 
 @dataclass
@@ -165,7 +170,9 @@ class SceneRenderer:
 
     def _build(self, mesh: FaceMesh, creases: Iterable[int]) -> None:
         s, ctx = self.settings, self.ctx
-        self.samples = 0 if s.samples <= 1 else min(s.samples, int(ctx.max_samples))
+        self.samples = 0 if s.aa != "msaa" or s.samples <= 1 else min(s.samples, int(ctx.max_samples))
+        #: True: the scene is drawn sRGB-encoded into a plain 8-bit target (aa fxaa/none, no supersampling).
+        self.encoded = s.aa != "msaa" and self.supersample == 1
 
         V = mesh.rest.shape[0]
         self.n_vertices = V
@@ -175,11 +182,19 @@ class SceneRenderer:
         self.ranges = draw_ranges(mesh)
 
         self.glc.make_current()
-        self.prog = {"gouraud": shaders.program(ctx, "gouraud"), "phong": shaders.program(ctx, "phong")}
+        enc = int(self.encoded)
+        self.prog = {name: shaders.program(ctx, name, ENCODE=enc) for name in ("gouraud", "phong")}
         self.prog_flat = shaders.program(ctx, "flat")
-        # Offscreen: an sRGB output texture encodes in hardware; a window: encode in the shader.
-        self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0)
-        self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=1)
+        # The final pass, offscreen (flipped, for a top-row-first readback) and into a window.
+        if self.encoded and s.aa == "fxaa":
+            self.prog_final = shaders.program(ctx, "fullscreen", "fxaa", FLIP=1)
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "fxaa", FLIP=0)
+        elif self.encoded:  # aa=none: offscreen reads the scene itself; a window gets a copy
+            self.prog_final = None
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=1, ENCODE=0, FLIP=0)
+        else:  # linear light: offscreen an sRGB output texture encodes in hardware, a window in the shader
+            self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0, FLIP=1)
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=1, FLIP=0)
 
         self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
         self.vbo_pos = ctx.buffer(reserve=V * 12, dynamic=True)
@@ -191,7 +206,7 @@ class SceneRenderer:
             for name, prog in self.prog.items()
         }
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
-        self.vao_final = ctx.vertex_array(self.prog_final, [])
+        self.vao_final = ctx.vertex_array(self.prog_final, []) if self.prog_final is not None else None
         self.vao_final_encode = ctx.vertex_array(self.prog_final_encode, [])
 
         self._make_targets()
@@ -215,26 +230,32 @@ class SceneRenderer:
         if max(W, H) > limit:
             raise FacsError(f"render size {W}x{H} (with supersample {self.supersample}) exceeds the GL limit {limit}")
         self.render_size = (W, H)
-        # The scene is lit in linear light and stored sRGB-encoded (8 bits, no banding): with
-        # GL_FRAMEBUFFER_SRGB on, writes and the MSAA resolve encode, and sampling decodes. Half-float
-        # targets cost llvmpipe about 1.6x the draw time with 4x MSAA.
-        self.tex_linear = ctx.texture((W, H), 4, internal_format=_GL_SRGB8_ALPHA8)
-        self._targets = [self.tex_linear]
+        # Linear light is stored sRGB-encoded (8 bits, no banding): with GL_FRAMEBUFFER_SRGB on, writes
+        # and the MSAA resolve encode, and sampling decodes. Half-float targets cost llvmpipe about 1.6x
+        # the draw time with 4x MSAA; the hardware encoding itself about 1.3x a plain 8-bit target's.
+        fmt = _GL_RGBA8 if self.encoded else _GL_SRGB8_ALPHA8
+        self.tex_scene = ctx.texture((W, H), 4, internal_format=fmt)
+        self.tex_scene.repeat_x = self.tex_scene.repeat_y = False  # FXAA's taps clamp at the border
+        self.tex_scene.filter = (ctx.LINEAR, ctx.LINEAR)
+        self._targets = [self.tex_scene]
         if self.samples:
-            msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=_GL_SRGB8_ALPHA8)
+            msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=fmt)
             msaa_depth = ctx.depth_renderbuffer((W, H), samples=self.samples)
             self.fbo_scene = ctx.framebuffer([msaa], msaa_depth)
-            self.fbo_linear = ctx.framebuffer([self.tex_linear])
-            self._targets += [msaa, msaa_depth, self.fbo_scene, self.fbo_linear]
+            self.fbo_resolved = ctx.framebuffer([self.tex_scene])
+            self._targets += [msaa, msaa_depth, self.fbo_scene, self.fbo_resolved]
         else:
             depth = ctx.depth_renderbuffer((W, H))
-            self.fbo_scene = ctx.framebuffer([self.tex_linear], depth)
-            self.fbo_linear = self.fbo_scene
+            self.fbo_scene = ctx.framebuffer([self.tex_scene], depth)
+            self.fbo_resolved = self.fbo_scene
             self._targets += [depth, self.fbo_scene]
-        out = ctx.texture((self.width, self.height), 4, internal_format=_GL_SRGB8_ALPHA8)
-        self.fbo_out = ctx.framebuffer([out])
-        self._targets += [out, self.fbo_out]
-        self._readbuf = bytearray(self.width * self.height * 3)
+        if self.prog_final is not None:
+            out = ctx.texture((self.width, self.height), 4, internal_format=fmt)
+            self.fbo_out = ctx.framebuffer([out])
+            self._targets += [out, self.fbo_out]
+        else:
+            self.fbo_out = None
+            self._flipbuf = np.empty((self.height, self.width, 3), dtype=np.uint8)
 
     # -- geometry ---------------------------------------------------------------------------------
     def set_vertices(self, vertices: np.ndarray) -> None:
@@ -302,10 +323,12 @@ class SceneRenderer:
         ctx = self.ctx
         self.glc.make_current()
         ss = self.supersample
-        bg = srgb_to_linear(self.background)
+        colour = (lambda c: tuple(float(x) for x in c)) if self.encoded else linear_tuple
+        bg = colour(self.background)
         fbo = self.fbo_scene
         fbo.use()
-        ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
+        if not self.encoded:
+            ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
         fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
@@ -330,54 +353,80 @@ class SceneRenderer:
                 vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
-                self.prog_flat["u_color"].value = linear_tuple(WIRE_COLOR)
+                self.prog_flat["u_color"].value = colour(WIRE_COLOR)
                 ctx.wireframe = True
                 self.vao_flat.render(ctx.TRIANGLES)
                 ctx.wireframe = False
         if len(views) > 1:  # thin separators between the quadrants
-            line = linear_tuple(np.asarray(self.background) * 0.7)
+            line = colour(np.asarray(self.background) * 0.7)
             W, H = self.render_size
             wl, hb = self.width // 2, self.height // 2
             fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
             fbo.clear(*line, 1.0, viewport=(0, hb * ss - (ss + 1) // 2, W, ss))
         ctx.disable(ctx.DEPTH_TEST)
         if self.samples:
-            ctx.copy_framebuffer(self.fbo_linear, self.fbo_scene)
-        ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
+            ctx.copy_framebuffer(self.fbo_resolved, self.fbo_scene)
+        if not self.encoded:
+            ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
         self.timings.draw += time.perf_counter() - t0
 
     def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:
-        """Box-filter the linear image and sRGB-encode it into ``target`` at ``origin``.
+        """Filter the scene image (FXAA, or box filter + sRGB encoding) into ``target`` at ``origin``.
 
-        ``target`` None is the offscreen sRGB image that :meth:`read` reads; any other framebuffer
-        (a window's) gets the encoding done in the shader.
+        ``target`` None is the offscreen image that :meth:`read_pixels` reads (written upside down; with
+        ``aa=none`` there is no pass, the scene itself is read); any other framebuffer (a window's)
+        gets the image upright, encoded in the shader where the scene is linear.
         """
+        offscreen = target is None
+        if offscreen and self.prog_final is None:
+            return
         self.glc.make_current()
         ctx = self.ctx
-        offscreen = target is None
         target = self.fbo_out if offscreen else target
         target.use()
         target.viewport = (origin[0], origin[1], self.width, self.height)
-        self.tex_linear.use(0)
+        self.tex_scene.use(0)
         prog, vao = (self.prog_final, self.vao_final) if offscreen else (self.prog_final_encode, self.vao_final_encode)
         prog["u_tex"].value = 0
         prog["u_origin"].value = tuple(int(o) for o in origin)
+        size = prog.get("u_size", None)  # only the flipping passes use it
+        if size is not None:
+            size.value = (self.width, self.height)
         ctx.disable(ctx.DEPTH_TEST)
-        if offscreen:
+        srgb_out = offscreen and not self.encoded  # the sRGB output texture encodes in hardware
+        if srgb_out:
             ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
         vao.render(ctx.TRIANGLES, vertices=3)
-        if offscreen:
+        if srgb_out:
             ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
 
-    def read(self) -> np.ndarray:
-        """(H, W, 3) uint8 sRGB image of the last render, top row first (a new array)."""
+    def read_pixels(self, out: np.ndarray | None = None) -> np.ndarray:
+        """The image :meth:`present` made, (H, W, 3) uint8 sRGB, top row first: into ``out`` or a new array.
+
+        ``out``: a C-contiguous (H, W, 3) uint8 array to reuse (no allocation per frame).
+        """
         t0 = time.perf_counter()
-        self.present()
-        self.fbo_out.read_into(self._readbuf, components=3, alignment=1)
-        img = np.frombuffer(self._readbuf, dtype=np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
+        shape = (self.height, self.width, 3)
+        if out is None:
+            out = np.empty(shape, dtype=np.uint8)
+        elif out.shape != shape or out.dtype != np.uint8 or not out.flags.c_contiguous:
+            raise ValueError(f"read_pixels needs a C-contiguous {shape} uint8 array, got {out.dtype} {out.shape}")
+        self.glc.make_current()
+        if self.fbo_out is not None:
+            self.fbo_out.read_into(out, components=3, alignment=1)
+        else:  # aa=none: the scene as drawn, bottom row first
+            self.fbo_scene.read_into(self._flipbuf, components=3, alignment=1)
+            np.copyto(out, self._flipbuf[::-1])
         self.timings.readback += time.perf_counter() - t0
         self.timings.frames += 1
-        return img
+        return out
+
+    def read(self, out: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`present` + :meth:`read_pixels`: the last render as (H, W, 3) uint8 sRGB, top row first."""
+        t0 = time.perf_counter()
+        self.present()
+        self.timings.draw += time.perf_counter() - t0
+        return self.read_pixels(out)
 
     def image(self, vertices: np.ndarray | None = None, camera: str | Camera | None = None, wireframe: bool | None = None) -> np.ndarray:
         """Convenience: set vertices (if given), render, read."""
@@ -394,7 +443,7 @@ class SceneRenderer:
         self.glc.make_current()
         names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "ibo", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
-        objs += [getattr(self, n) for n in names if hasattr(self, n)]
+        objs += [getattr(self, n) for n in names if getattr(self, n, None) is not None]
         for obj in objs:
             obj.release()
         if self._own_context:

@@ -37,7 +37,10 @@ class RenderSettings(BaseModel):
     height: int = Field(480, ge=1, le=8192, description="image height, pixels")
     camera: CameraName = Field("front", description="the paper's views, or 'four' for all four in a 2x2 layout")
     shading: Literal["gouraud", "phong"] = Field("gouraud", description="per-vertex (the paper's) or per-pixel lighting")
-    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel (0 or 1: none)")
+    aa: Literal["fxaa", "msaa", "none"] = Field(
+        "fxaa", description="anti-aliasing: a post-process pass (fast on a CPU rasteriser), multisampling, or none"
+    )
+    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel with aa=msaa (0 or 1: none)")
     supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
     background: str = Field(DEFAULT_BACKGROUND, description="background colour, sRGB: '#rrggbb' or 'r,g,b'")
     lighting: Literal["studio", "symmetric"] = Field("studio", description="key light from the upper left, or from above the camera")

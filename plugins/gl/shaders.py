@@ -2,7 +2,8 @@
 
 ``source(name, **defines)`` returns a file's text with ``#include "other.glsl"`` lines replaced by that
 file (an include cycle is an error) and ``#define NAME value`` lines inserted after the
-``#version`` line. ``program(ctx, "gouraud")`` builds ``gouraud.vert.glsl`` + ``gouraud.frag.glsl``.
+``#version`` line. ``program(ctx, "gouraud")`` builds ``gouraud.vert.glsl`` + ``gouraud.frag.glsl``; its
+defines go to both stages.
 """
 
 from __future__ import annotations
@@ -37,8 +38,8 @@ def source(name: str, **defines: int | float | str) -> str:
 
 
 def program(ctx, vertex: str, fragment: str | None = None, **defines):
-    """A moderngl program from ``<vertex>.vert.glsl`` and ``<fragment or vertex>.frag.glsl``."""
+    """A moderngl program from ``<vertex>.vert.glsl`` and ``<fragment or vertex>.frag.glsl``, ``defines`` in both."""
     return ctx.program(
-        vertex_shader=source(f"{vertex}.vert.glsl"),
+        vertex_shader=source(f"{vertex}.vert.glsl", **defines),
         fragment_shader=source(f"{fragment or vertex}.frag.glsl", **defines),
     )

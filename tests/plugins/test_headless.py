@@ -187,9 +187,9 @@ def tiny(tmp_path_factory):
 GOLDEN_W, GOLDEN_H = 160, 128
 
 
-def _golden_render(rig, lib, camera: str, gl: str) -> np.ndarray:
+def _golden_render(rig, lib, camera: str, gl: str, **settings) -> np.ndarray:
     verts = rig.pose(lib.expression_aus("grin_open")).vertices
-    r = SceneRenderer(rig.mesh, width=GOLDEN_W, height=GOLDEN_H, creases=rig.face.lattice.creases, gl=gl)
+    r = SceneRenderer(rig.mesh, width=GOLDEN_W, height=GOLDEN_H, creases=rig.face.lattice.creases, gl=gl, **settings)
     try:
         return r.image(verts, camera)
     finally:
@@ -215,6 +215,43 @@ def _compare(img: np.ndarray, path: Path) -> None:
 def test_golden_image_per_view(tiny, camera):
     lib, rig, _ = tiny
     _compare(_golden_render(rig, lib, camera, "auto"), GOLDENS / f"tiny_{camera}.png")
+
+
+def test_golden_of_the_msaa_path(tiny):
+    """aa=msaa: 4x multisampling in linear light, the default before FXAA (the golden kept from then)."""
+    lib, rig, _ = tiny
+    _compare(_golden_render(rig, lib, "front", "auto", aa="msaa", samples=4), GOLDENS / "tiny_front_msaa.png")
+
+
+def _edge_error(img: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
+    """Mean absolute error against ``ref`` on its edge pixels (a luma step > 24 of 255), and elsewhere."""
+    lum = ref.astype(float).mean(axis=2)
+    step = np.zeros_like(lum)
+    step[1:-1, 1:-1] = np.maximum(np.abs(lum[2:, 1:-1] - lum[:-2, 1:-1]), np.abs(lum[1:-1, 2:] - lum[1:-1, :-2]))
+    edge = step > 24
+    err = np.abs(img.astype(float) - ref.astype(float)).mean(axis=2)
+    return float(err[edge].mean()), float(err[~edge].mean())
+
+
+def test_fxaa_brings_edges_toward_a_supersampled_reference(shipped):
+    lib, rig = shipped
+    verts = rig.pose(lib.expression_aus("happiness")).vertices
+
+    def shot(**settings):
+        r = SceneRenderer(rig.mesh, width=320, height=240, creases=rig.face.lattice.creases, **settings)
+        try:
+            return r.image(verts, "front")
+        finally:
+            r.release()
+
+    ref = shot(aa="none", supersample=4)  # 16 samples per pixel, box-filtered in linear light
+    edge_none, flat_none = _edge_error(shot(aa="none"), ref)
+    edge_fxaa, flat_fxaa = _edge_error(shot(aa="fxaa"), ref)
+    edge_msaa, _ = _edge_error(shot(aa="msaa", samples=4), ref)
+    assert edge_fxaa < 0.9 * edge_none, (edge_fxaa, edge_none)
+    assert edge_msaa < edge_fxaa, (edge_msaa, edge_fxaa)
+    # Away from edges FXAA leaves the picture alone (no blur of the shading).
+    assert flat_fxaa < flat_none + 0.1, (flat_fxaa, flat_none)
 
 
 @pytest.mark.parametrize("gl", ["osmesa", "egl"])

@@ -1,6 +1,9 @@
 #version 330
 // The paper's shading: lit per vertex, colours interpolated; back faces tinted by u_back.
+// ENCODE (#defined by the loader): 1 writes sRGB-encoded colours to a plain 8-bit target (the
+// colours are then interpolated encoded); 0 writes linear light to an sRGB target.
 #include "lighting.glsl"
+#include "srgb.glsl"
 uniform mat4 u_view;
 uniform mat4 u_proj;
 uniform bool u_ortho;
@@ -14,5 +17,9 @@ void main() {
     vec3 N = safe_normal(mat3(u_view) * in_nrm.xyz, V);
     v_front = shade(N, V, in_nrm.w);
     v_back = shade(-N, V, in_nrm.w) * u_back;
+#if ENCODE
+    v_front = srgb_encode(v_front);
+    v_back = srgb_encode(v_back);
+#endif
     gl_Position = u_proj * p;
 }

@@ -1,0 +1,5 @@
+// sRGB encoding of linear light (clamped to 0..1), for passes that write an 8-bit target directly.
+vec3 srgb_encode(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
