@@ -8,16 +8,19 @@ Output folder layout (``--out DIR``)::
                             (yuv420p); written under a temporary name and renamed at a successful finish
 
 The GL context (EGL or OSMesa, ``--set gl=``), buffers, shaders and framebuffers are made once in
-``start``; a frame uploads the vertices that moved and the recomputed normals, draws, and reads the
-image back. PNG compression runs in a small thread pool and the MP4 encoder (the ffmpeg binary that
-the imageio-ffmpeg wheel carries) is fed raw RGB frames from a writer thread, so encoding overlaps
-the rendering of the next frames.
+``start``. Frames are pipelined one deep: ``frame(N)`` computes frame N's normals, then reads back
+frame N-1 (whose last GL pass ran on llvmpipe's threads meanwhile, and while the scheduler deformed
+frame N), hands it to the encoders, uploads frame N's vertices and submits its draw. PNG compression
+runs on a thread per core and the MP4 encoder (the ffmpeg binary that the imageio-ffmpeg wheel
+carries) is fed raw RGB frames from a writer thread; images live in a small ring of reused arrays,
+so a frame allocates no image memory.
 
 Rewrite the test goldens with ``python -m facs_engine_plugins.headless --regenerate-goldens``.
 """
 
 from __future__ import annotations
 
+import os
 import queue
 import re
 import subprocess
@@ -40,8 +43,8 @@ from .gl import HEADLESS_PACKAGES, unavailable_reason
 from .gl.settings import RenderSettings
 from .png import write_png
 
-#: PNG frames compressed at once (bounds memory while the GL thread runs ahead).
-_MAX_PENDING = 6
+#: Images in flight (being encoded or waiting for an encoder): bounds memory while GL runs ahead.
+RING_SIZE = 6
 
 
 class HeadlessOptions(RenderSettings):
@@ -54,6 +57,7 @@ class HeadlessOptions(RenderSettings):
     mp4: bool = Field(False, description="write <name>.mp4 (H.264) at the sequence's fps")
     crf: int = Field(18, ge=0, le=51, description="MP4 quality (x264 CRF; lower is better)")
     compression: int = Field(2, ge=0, le=9, description="PNG zlib level (2: ~4x faster than 6, ~20% larger)")
+    threads: int = Field(0, ge=0, le=256, description="PNG encoder threads (0: one per core)")
     prefix: str = Field(
         "frame_", pattern=r"^(?:[A-Za-z0-9_-][A-Za-z0-9_.-]*)?$", description="file name prefix of the PNG frames"
     )
@@ -64,10 +68,44 @@ def _safe_name(text: str, fallback: str = "sequence") -> str:
     return name or fallback
 
 
+class ImageRing:
+    """A fixed set of reused (H, W, 3) uint8 images: ``acquire(users)`` blocks until one is free, and
+    it is free again once each of its ``users`` has called ``release`` on it."""
+
+    def __init__(self, shape: tuple[int, int, int], count: int = RING_SIZE):
+        self._free: queue.Queue = queue.Queue()
+        for _ in range(count):
+            self._free.put(np.empty(shape, dtype=np.uint8))
+        self._users: dict[int, int] = {}
+        self._lock = threading.Lock()
+
+    def acquire(self, users: int) -> np.ndarray:
+        image = self._free.get()
+        with self._lock:
+            self._users[id(image)] = users
+        return image
+
+    def release(self, image: np.ndarray) -> None:
+        with self._lock:
+            left = self._users[id(image)] - 1
+            if left:
+                self._users[id(image)] = left
+                return
+            del self._users[id(image)]
+        self._free.put(image)
+
+
+def _png_job(ring: ImageRing, path: Path, image: np.ndarray, level: int) -> None:
+    try:
+        write_png(path, image, level)
+    finally:
+        ring.release(image)
+
+
 class Mp4Writer:
     """Feeds raw RGB frames to ffmpeg (H.264, yuv420p) on a writer thread; renames on success."""
 
-    def __init__(self, path: Path, width: int, height: int, fps: float, crf: int = 18):
+    def __init__(self, path: Path, width: int, height: int, fps: float, crf: int = 18, release=None):
         try:
             import imageio_ffmpeg
         except ImportError:
@@ -86,6 +124,7 @@ class Mp4Writer:
         ]  # fmt: skip
         self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         self.queue: queue.Queue = queue.Queue(maxsize=8)
+        self._release = release or (lambda image: None)  # called with each image once written
         self.error: BaseException | None = None
         self.thread = threading.Thread(target=self._run, name="facs-mp4-writer", daemon=True)
         self.thread.start()
@@ -96,17 +135,20 @@ class Mp4Writer:
             item = self.queue.get()
             if item is None:
                 break
-            if self.error is not None:
-                continue
             try:
-                self.proc.stdin.write(item)
+                if self.error is None:
+                    self.proc.stdin.write(memoryview(item).cast("B"))
             except BaseException as exc:  # ffmpeg died: remember, drain the queue
                 self.error = exc
+            finally:
+                self._release(item)
 
     def write(self, image: np.ndarray) -> None:
+        """Queue a C-contiguous (H, W, 3) uint8 image (not to be changed until ``release`` gets it)."""
         if self.error is not None:
+            self._release(image)
             self._fail("ffmpeg stopped accepting frames")
-        self.queue.put(np.ascontiguousarray(image).tobytes())
+        self.queue.put(np.ascontiguousarray(image))
 
     def _fail(self, what: str) -> None:
         err = b""
@@ -147,6 +189,8 @@ class Headless(Backend):
     renderer = None
     _pool: ThreadPoolExecutor | None = None
     _mp4: "Mp4Writer | None" = None
+    _ring: ImageRing | None = None
+    _in_flight: int | None = None  # the index of the frame submitted to GL and not read back yet
     _started = False
 
     def start(self, info: SequenceInfo) -> None:
@@ -165,26 +209,42 @@ class Headless(Backend):
         # GL first: without a context nothing is written, not even the folder.
         self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
         self.out.mkdir(parents=True, exist_ok=True)
+        self._ring = ImageRing((o.height, o.width, 3))
+        self._in_flight = None
         if o.png:
-            self._pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="facs-png")
+            workers = o.threads or os.cpu_count() or 1
+            self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="facs-png")
         if o.mp4:
-            self._mp4 = Mp4Writer(self.out / f"{_safe_name(info.name)}.mp4", o.width, o.height, info.fps, o.crf)
+            self._mp4 = Mp4Writer(self.out / f"{_safe_name(info.name)}.mp4", o.width, o.height, info.fps, o.crf,
+                                  release=self._ring.release)
 
     def frame_file(self, index: int) -> str:
         return f"{self.options.prefix}{index:0{self._width}d}.png"
 
     def frame(self, frame: Frame) -> None:
         r = self.renderer
-        r.set_vertices(frame.vertices)
-        r.render()
-        image = r.read()
+        normals = r.normals(np.asarray(frame.vertices, dtype=np.float32))  # while GL finishes frame N-1
+        self._collect()
+        r.set_vertices(frame.vertices, normals)
+        r.submit()
+        self._in_flight = frame.index
+
+    def _collect(self) -> None:
+        """Read back the frame in flight (waiting for GL) and hand it to the encoders."""
+        if self._in_flight is None:
+            return
+        index, self._in_flight = self._in_flight, None
+        users = (self._mp4 is not None) + (self._pool is not None)
+        image = self.renderer.read_pixels(self._ring.acquire(users))
         if self._mp4 is not None:
             self._mp4.write(image)
         if self._pool is not None:
-            while len(self._pending) >= _MAX_PENDING:
-                self._pending.pop(0).result()
-            name = self.frame_file(frame.index)
-            self._pending.append(self._pool.submit(write_png, self.out / name, image, self.options.compression))
+            done = [f for f in self._pending if f.done()]
+            for f in done:  # surface an encoder failure early; keep the list short
+                self._pending.remove(f)
+                f.result()
+            name = self.frame_file(index)
+            self._pending.append(self._pool.submit(_png_job, self._ring, self.out / name, image, self.options.compression))
             self._written.append(name)
 
     def finish(self, error: BaseException | None) -> None:
@@ -194,6 +254,11 @@ class Headless(Backend):
         self._started = False
         failure: BaseException | None = None
         try:
+            if self.renderer is not None:
+                try:
+                    self._collect()  # the last frame submitted: complete, also when a later one failed
+                except BaseException as exc:
+                    failure = exc
             for f in self._pending:
                 try:
                     f.result()
@@ -235,7 +300,6 @@ def register_backends(register):
 def main(argv: list[str] | None = None) -> int:
     """``--regenerate-goldens``: rerun the golden-image tests in rewrite mode (a source checkout only)."""
     import argparse
-    import os
 
     p = argparse.ArgumentParser(prog="python -m facs_engine_plugins.headless")
     p.add_argument("--regenerate-goldens", action="store_true", help="rewrite tests/plugins/goldens/*.png")

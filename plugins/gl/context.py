@@ -131,6 +131,13 @@ class GLContext:
     ctx: Any
     kind: str
     loader: OSMesaLoader | None = None
+    _flush: Any = None
+
+    def flush(self) -> None:
+        """glFlush: start the queued commands (llvmpipe then rasterises on its threads) and return."""
+        if self._flush is None:
+            self._flush = _gl_function(self, "glFlush", ctypes.CFUNCTYPE(None)) or (lambda: None)
+        self._flush()
 
     def make_current(self) -> None:
         if self.loader is not None:
@@ -149,6 +156,21 @@ class GLContext:
             self.make_current()
             self.ctx.release()  # moderngl calls loader.release() for OSMesa
             self.ctx = None
+
+
+def _gl_function(glc: GLContext, name: str, prototype):
+    """A core GL entry point that moderngl does not expose, from the context's own loader; None if absent."""
+    try:
+        if glc.loader is not None:
+            address = glc.loader.load_opengl_function(name)
+        else:
+            egl = ctypes.CDLL(ctypes.util.find_library("EGL") or "libEGL.so.1")
+            egl.eglGetProcAddress.restype = ctypes.c_void_p
+            egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+            address = egl.eglGetProcAddress(name.encode())
+    except OSError:
+        return None
+    return prototype(address) if address else None
 
 
 def _osmesa() -> GLContext:

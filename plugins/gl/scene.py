@@ -258,20 +258,20 @@ class SceneRenderer:
             self._flipbuf = np.empty((self.height, self.width, 3), dtype=np.uint8)
 
     # -- geometry ---------------------------------------------------------------------------------
-    def set_vertices(self, vertices: np.ndarray) -> None:
-        """New positions (V, 3) cm: recompute normals, upload the blocks that changed."""
+    def set_vertices(self, vertices: np.ndarray, normals: np.ndarray | None = None) -> None:
+        """New positions (V, 3) cm: recompute normals (unless given, (V, 3) unit), upload the blocks that changed."""
         v = np.asarray(vertices, dtype=np.float32)
         if v.shape != (self.n_vertices, 3):
             raise FacsError(f"frame has vertices of shape {v.shape}, the mesh has {self.n_vertices}")
         t0 = time.perf_counter()
-        n = self.normals(v)
+        n = self.normals(v) if normals is None else normals
         t1 = time.perf_counter()
         self.glc.make_current()
         if not self._have:
             self._pos[:] = v
             self._nrm[:, :3] = n
-            self.vbo_pos.write(self._pos.tobytes())
-            self.vbo_nrm.write(self._nrm.tobytes())
+            self.vbo_pos.write(self._pos)
+            self.vbo_nrm.write(self._nrm)
             self.timings.uploaded_bytes += self._pos.nbytes + self._nrm.nbytes
             self._have = True
         else:
@@ -296,7 +296,7 @@ class SceneRenderer:
         row = cpu.shape[1] * 4
         for s, e in zip(starts, ends):
             a, b = s * B, min(e * B, len(cpu))
-            buf.write(cpu[a:b].tobytes(), offset=a * row)
+            buf.write(cpu[a:b], offset=a * row)  # a contiguous row range: no copy
             self.timings.uploaded_bytes += (b - a) * row
 
     @property
@@ -420,6 +420,15 @@ class SceneRenderer:
         self.timings.readback += time.perf_counter() - t0
         self.timings.frames += 1
         return out
+
+    def submit(self, camera: str | Camera | None = None) -> None:
+        """:meth:`render` + :meth:`present` offscreen, then flush: the GL work runs on (on llvmpipe, its
+        threads rasterise the last pass) while the caller does other work; :meth:`read_pixels` waits."""
+        self.render(camera)
+        t0 = time.perf_counter()
+        self.present()
+        self.glc.flush()
+        self.timings.draw += time.perf_counter() - t0
 
     def read(self, out: np.ndarray | None = None) -> np.ndarray:
         """:meth:`present` + :meth:`read_pixels`: the last render as (H, W, 3) uint8 sRGB, top row first."""

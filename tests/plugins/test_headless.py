@@ -480,3 +480,12 @@ def test_regenerate_goldens_command_exists():
         [os.sys.executable, "-m", "facs_engine_plugins.headless", "--help"], capture_output=True, text=True, check=True
     )
     assert "--regenerate-goldens" in out.stdout
+
+
+def test_image_ring_reuses_an_image_once_every_user_released_it():
+    ring = headless.ImageRing((2, 3, 3), count=1)
+    first = ring.acquire(users=2)
+    ring.release(first)
+    assert ring._free.empty()  # one user still encoding it
+    ring.release(first)
+    assert ring.acquire(users=1) is first  # the same memory, no new allocation
