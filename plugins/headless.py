@@ -223,7 +223,7 @@ class Headless(Backend):
 
     def frame(self, frame: Frame) -> None:
         r = self.renderer
-        normals = r.normals(np.asarray(frame.vertices, dtype=np.float32))  # while GL finishes frame N-1
+        normals = r.vertex_normals(frame.vertices)  # while GL finishes frame N-1
         self._collect()
         r.set_vertices(frame.vertices, normals)
         r.submit()

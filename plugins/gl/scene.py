@@ -213,6 +213,7 @@ class SceneRenderer:
 
         self._pos = np.zeros((V, 3), dtype=np.float32)
         self._nrm = np.zeros((V, 4), dtype=np.float32)
+        self._nrm_next = np.zeros((V, 3), dtype=np.float32)  # this frame's normals, before the upload
         self._have = False
         if s.occlusion > 0:
             ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
@@ -264,7 +265,7 @@ class SceneRenderer:
         if v.shape != (self.n_vertices, 3):
             raise FacsError(f"frame has vertices of shape {v.shape}, the mesh has {self.n_vertices}")
         t0 = time.perf_counter()
-        n = self.normals(v) if normals is None else normals
+        n = self.vertex_normals(v) if normals is None else normals
         t1 = time.perf_counter()
         self.glc.make_current()
         if not self._have:
@@ -280,6 +281,10 @@ class SceneRenderer:
         t2 = time.perf_counter()
         self.timings.normals += t1 - t0
         self.timings.upload += t2 - t1
+
+    def vertex_normals(self, vertices: np.ndarray) -> np.ndarray:
+        """(V, 3) unit normals of ``vertices`` into a buffer of the renderer's (valid until the next call)."""
+        return self.normals(np.asarray(vertices, dtype=np.float32), out=self._nrm_next)
 
     def _upload_changed(self, cpu: np.ndarray, new: np.ndarray, buf, cols: slice) -> None:
         changed = np.any(cpu[:, cols] != new, axis=1)

@@ -6,11 +6,17 @@ On a crease row (the upper-lid edge) a vertex averages only the two quads of the
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import scipy.sparse as sp
 
 from .lattice import SkinTopology
-from .operator import _csr_matvec
+from .operator import _csr_matvec, _pool
+
+#: Below this many triangles a second thread costs more than it saves.
+THREAD_MIN_TRIANGLES = 40_000
+_TINY = np.float32(1e-30)
 
 
 def face_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -54,36 +60,97 @@ def incidence(n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None 
 class VertexNormals:
     """Compiled normal computation for fixed topology: ``normals(vertices) -> (V, 3) float32`` unit vectors.
 
-    Per frame: face normals from coordinate planes (``take`` on contiguous arrays is several times faster
-    than gathering (T, 3, 3) rows), then one incidence product per axis.
+    Per frame, in float32, in place in buffers made once: the vertices as three coordinate planes
+    (``take`` on a contiguous plane is several times faster than gathering (T, 3, 3) rows), unit face
+    normals from them, one incidence product per axis, and the normalisation. Large meshes run as two
+    halves on two threads (triangles, then vertex rows; numpy and scipy's kernel release the GIL).
+    Not to be called from two threads at once (the buffers are shared).
     """
 
-    def __init__(self, n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=()):
+    def __init__(self, n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=(),
+                 threads: int | None = None):
         self.triangles = np.ascontiguousarray(triangles)
-        self.matrix = incidence(n_vertices, self.triangles, skin, creases)
-        self._corners = [np.ascontiguousarray(self.triangles[:, k], dtype=np.intp) for k in range(3)]
+        A = incidence(n_vertices, self.triangles, skin, creases)
+        A.sort_indices()
+        self.matrix = A
+        V, T = n_vertices, len(self.triangles)
+        if threads is None:
+            threads = 2 if T >= THREAD_MIN_TRIANGLES and (os.cpu_count() or 1) >= 2 else 1
+        self.threads = threads if _csr_matvec is not None else 1
+        corners = [np.ascontiguousarray(self.triangles[:, k], dtype=np.intp) for k in range(3)]
+        self._planes = np.empty((3, V), dtype=np.float32)
+        self._face = np.empty((3, T), dtype=np.float32)  # unit face normals, one plane per axis
+        self._summed = np.empty((3, V), dtype=np.float32)
+        tri_cuts = np.linspace(0, T, self.threads + 1).astype(int)
+        # Vertex bands of equal non-zeros, each with its own rows of the matrix.
+        row_cuts = [0, *(int(np.searchsorted(A.indptr, A.nnz * k // self.threads)) for k in range(1, self.threads)), V]
+        self._parts = []  # per thread: its triangles and vertex rows, and its scratch planes
+        for k in range(self.threads):
+            t0, t1 = tri_cuts[k], tri_cuts[k + 1]
+            r0, r1 = row_cuts[k], row_cuts[k + 1]
+            self._parts.append(dict(
+                tris=slice(t0, t1), corners=[c[t0:t1] for c in corners], work=np.empty((7, t1 - t0), dtype=np.float32),
+                rows=slice(r0, r1), band=A[r0:r1].tocsr(), norm=np.empty((2, r1 - r0), dtype=np.float32),
+            ))
 
-    def __call__(self, vertices: np.ndarray) -> np.ndarray:
+    def __call__(self, vertices: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """(V, 3) unit normals of ``vertices`` (V, 3), into ``out`` (a (V, 3) float32 array) if given."""
         v = np.asarray(vertices, dtype=np.float32)
-        a, b, c = self._corners
-        x, y, z = (np.ascontiguousarray(v[:, k]) for k in range(3))
-        ax, ay, az = x.take(a), y.take(a), z.take(a)
-        ux, uy, uz = x.take(b) - ax, y.take(b) - ay, z.take(b) - az
-        wx, wy, wz = x.take(c) - ax, y.take(c) - ay, z.take(c) - az
-        n = (uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx)
-        length = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
-        inv = np.divide(1.0, length, out=np.zeros_like(length), where=length > 0)  # zero-area faces count 0
-        summed = np.empty((3, len(v)), dtype=np.float32)
+        if out is None:
+            out = np.empty((self.matrix.shape[0], 3), dtype=np.float32)
+        np.copyto(self._planes, v.T)
+        self._run(self._face_normals)
+        self._run(self._vertex_normals)
+        np.copyto(out, self._summed.T)
+        return out
+
+    def _run(self, stage) -> None:
+        if self.threads == 1:
+            stage(self._parts[0])
+            return
+        jobs = [_pool().submit(stage, part) for part in self._parts[1:]]
+        stage(self._parts[0])
+        for job in jobs:
+            job.result()
+
+    def _face_normals(self, part) -> None:
+        a, b, c = part["corners"]
+        ux, uy, uz, wx, wy, wz, tmp = part["work"]
+        fx, fy, fz = self._face[:, part["tris"]]
+        # u = b - a, w = c - a per axis (corner a's gather lands in the face plane, free until the cross).
+        for plane, u, w, f in zip(self._planes, (ux, uy, uz), (wx, wy, wz), (fx, fy, fz)):
+            np.take(plane, a, out=f)
+            np.take(plane, b, out=u)
+            np.take(plane, c, out=w)
+            u -= f
+            w -= f
+        for f, (p1, p2, m1, m2) in zip((fx, fy, fz), ((uy, wz, uz, wy), (uz, wx, ux, wz), (ux, wy, uy, wx))):
+            np.multiply(p1, p2, out=f)  # n = u x w
+            np.multiply(m1, m2, out=tmp)
+            f -= tmp
+        np.multiply(fx, fx, out=tmp)
+        for f in (fy, fz):
+            np.multiply(f, f, out=ux)
+            tmp += ux
+        np.sqrt(tmp, out=tmp)
+        np.maximum(tmp, _TINY, out=tmp)  # a zero-area face: n is 0 and stays 0
+        for f in (fx, fy, fz):
+            f /= tmp
+
+    def _vertex_normals(self, part) -> None:
+        band, rows = part["band"], part["rows"]
+        summed = self._summed[:, rows]
+        summed.fill(0.0)
         for k in range(3):
-            summed[k] = _matvec(self.matrix, n[k] * inv)
-        norm = np.sqrt((summed * summed).sum(axis=0))
-        np.divide(summed, norm, out=summed, where=norm > 0)
-        return np.ascontiguousarray(summed.T)
-
-
-def _matvec(A: sp.csr_matrix, x: np.ndarray) -> np.ndarray:
-    if _csr_matvec is None:  # pragma: no cover
-        return A @ x
-    y = np.zeros(A.shape[0], dtype=np.float32)
-    _csr_matvec(A.shape[0], A.shape[1], A.indptr, A.indices, A.data, np.ascontiguousarray(x, dtype=np.float32), y)
-    return y
+            if _csr_matvec is None:  # pragma: no cover - a scipy without the private module
+                summed[k] = band @ self._face[k]
+            else:
+                _csr_matvec(band.shape[0], band.shape[1], band.indptr, band.indices, band.data, self._face[k], summed[k])
+        norm, sq = part["norm"]
+        np.multiply(summed[0], summed[0], out=norm)
+        for k in (1, 2):
+            np.multiply(summed[k], summed[k], out=sq)
+            norm += sq
+        np.sqrt(norm, out=norm)
+        np.maximum(norm, _TINY, out=norm)  # a vertex of no face: 0 stays 0
+        summed /= norm
