@@ -1,21 +1,23 @@
-"""Benchmark the headless renderer: frames/s split into deform / normals / draw+readback / encode.
+"""Benchmark the headless renderer against a bare moderngl draw + readback of the same mesh (the floor).
 
-    python benchmarks/render.py [--frames 24] [--samples 4] [--gl auto] [--sizes 640x480,1920x1080]
-                                [--levels 2] [--mp4]
+    python benchmarks/render.py [--frames 48] [--sizes 640x480,1920x1080] [--aa fxaa,msaa] [--mp4]
+                                [--threads 1,2] [--gl auto] [--levels 2] [--skip-big]
 
-Meshes: the shipped default face, and the default face refined by corner cutting over the whole
-lattice (``facs_engine.subdivision.refine_face``, ``--levels`` levels: 2 gives > 100k triangles).
-Frames are the shipped ``smile`` timeline (repeated or cut to ``--frames``).
+Meshes: the shipped default face, and (unless ``--skip-big``) the default face refined by corner
+cutting over the whole lattice (``--levels`` levels: 2 gives > 100k triangles). Frames are the
+shipped ``smile`` timeline, repeated or cut to ``--frames``.
 
-Stages, each in milliseconds per frame and as frames/s of that stage alone:
+Per mesh, size and anti-aliasing mode, in milliseconds per frame and frames/s:
 
-* deform: ``Rig.solve`` + ``Rig.deform`` (the scheduler's work per frame);
-* normals: ``VertexNormals`` (the crease rule included), inside ``SceneRenderer.set_vertices``;
-* gl: upload of the changed blocks + draw + resolve + sRGB pass + readback (``glFinish``-bounded);
-* encode: PNG (zlib level 2, the back end's default) of the image on one core; with ``--mp4`` also the H.264 pipe.
+* floor: one draw of the mesh with a trivial shader into a plain 8-bit target + ``glReadPixels``
+  (no lighting, no anti-aliasing, no materials): what the rasteriser costs for this mesh and size;
+* gl: ``SceneRenderer`` upload + draw + anti-aliasing + readback, synchronous (ratio: gl / floor);
+* e2e png (and ``--mp4``): the ``headless`` back end end to end on the scheduler's frames (deform,
+  normals, GL, encoding, files), start-up excluded (printed apart); ratio: its ms/frame / floor;
+* deform and normals: the CPU stages, for reference.
 
-The back end runs encode in worker threads, so its wall rate is bounded by the slowest of
-(deform + normals + gl) and encode / threads, not by their sum.
+``--threads 1,2`` reruns everything in a child process per count N with ``LP_NUM_THREADS=N``
+(llvmpipe's rasteriser threads) and N PNG encoder threads, and prints one table per count.
 """
 
 from __future__ import annotations
@@ -23,16 +25,17 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import subprocess
+import sys
+import tempfile
 import time
 
-
-from facs_engine.api import default_plugins, load_library, resolve_target
-from facs_engine.rig import Rig
-from facs_engine_plugins.gl.scene import SceneRenderer
-from facs_engine_plugins.png import encode_png
+import numpy as np
 
 
-def refined_rig(lib, levels: int) -> Rig:
+def refined_rig(lib, levels: int):
+    from facs_engine.api import default_plugins
+    from facs_engine.rig import Rig
     from facs_engine.subdivision import refine_face
 
     face = lib.face(None)
@@ -42,98 +45,182 @@ def refined_rig(lib, levels: int) -> Rig:
     return Rig(big, lib.action_units(), default_plugins().actuator_kinds())
 
 
-def bench(label: str, rig: Rig, states: list, size: tuple[int, int], args) -> dict:
+def median_ms(fn, repeat: int) -> float:
+    fn()
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts)) * 1e3
+
+
+class BareDraw:
+    """The floor: the mesh drawn once with a pass-through shader, depth-tested, read back as RGB."""
+
+    def __init__(self, glc, vertices: np.ndarray, triangles: np.ndarray, size: tuple[int, int]):
+        ctx = self.ctx = glc.ctx
+        glc.make_current()
+        w, h = size
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+        self.prog = ctx.program(
+            vertex_shader="""#version 330
+uniform vec3 c; uniform vec2 s; in vec3 in_pos; out vec3 v;
+void main() { v = in_pos; gl_Position = vec4((in_pos.xy - c.xy) * s, (c.z - in_pos.z) * s.y, 1.0); }""",
+            fragment_shader="""#version 330
+in vec3 v; out vec4 f; void main() { f = vec4(fract(v), 1.0); }""",
+        )
+        scale = 1.8 / float(np.max(hi - lo))
+        self.prog["c"].value = tuple(float(x) for x in (lo + hi) / 2)
+        self.prog["s"].value = (scale * h / w, scale)
+        self.vbo = ctx.buffer(np.ascontiguousarray(vertices, dtype=np.float32))
+        self.ibo = ctx.buffer(np.ascontiguousarray(triangles, dtype=np.int32))
+        self.vao = ctx.vertex_array(self.prog, [(self.vbo, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
+        self.fbo = ctx.framebuffer([ctx.texture((w, h), 4)], ctx.depth_renderbuffer((w, h)))
+        self.out = np.empty((h, w, 3), dtype=np.uint8)
+
+    def __call__(self) -> None:
+        ctx = self.ctx
+        self.fbo.use()
+        self.fbo.clear(0.5, 0.5, 0.5, 1.0, depth=1.0)
+        ctx.enable(ctx.DEPTH_TEST)
+        self.vao.render()
+        self.fbo.read_into(self.out, components=3, alignment=1)
+
+    def release(self) -> None:
+        for obj in (self.vao, self.vbo, self.ibo, self.prog, self.fbo):
+            obj.release()
+
+
+def end_to_end(rig, lib, states, size, aa: str, args, mp4: bool) -> tuple[float, float]:
+    """(ms per frame after start-up, start-up s) of the headless back end writing PNGs (or an MP4)."""
+    from facs_engine.scheduler import Scheduler
+    from facs_engine_plugins.headless import Headless
+
     w, h = size
-    t0 = time.perf_counter()
-    r = SceneRenderer(rig.mesh, width=w, height=h, samples=args.samples, creases=rig.face.lattice.creases, gl=args.gl)
-    setup = time.perf_counter() - t0
-    # deform
-    t0 = time.perf_counter()
+    opts = {"width": w, "height": h, "aa": aa, "gl": args.gl, "png": not mp4, "mp4": mp4, "threads": args.encode_threads}
+    with tempfile.TemporaryDirectory(prefix="facs-bench-") as tmp:
+        scheduler = Scheduler(rig, lib)
+        info = scheduler.info("bench", 24.0, len(states))
+        be = Headless(Headless.parse_options(opts), tmp)
+        t0 = time.perf_counter()
+        be.start(info)
+        t1 = time.perf_counter()
+        try:
+            for frame in scheduler.frames(states, 24.0):
+                be.frame(frame)
+        except BaseException as exc:
+            be.finish(exc)
+            raise
+        be.finish(None)
+        t2 = time.perf_counter()
+    return (t2 - t1) / len(states) * 1e3, t1 - t0
+
+
+def bench(label, rig, lib, states, size, aa, args) -> dict:
+    from facs_engine_plugins.gl.scene import SceneRenderer
+
+    w, h = size
     poses = []
+    t0 = time.perf_counter()
     for s in states:
         c, _, _, rot = rig.solve(s)
         poses.append(rig.deform(c, rot))
-    deform = (time.perf_counter() - t0) / len(states)
-    # warm up
-    r.image(poses[0])
-    r.timings.__init__()
-    normals = gl = enc = 0.0
-    images = []
-    for v in poses:
-        t0 = time.perf_counter()
-        r.set_vertices(v)
-        t1 = time.perf_counter()
-        r.render("front")
-        img = r.read()
-        t2 = time.perf_counter()
-        gl += (t2 - t1)
-        images.append(img)
-    normals = r.timings.normals / len(poses)
-    upload = r.timings.upload / len(poses)
-    gl = gl / len(poses) + upload
-    t0 = time.perf_counter()
-    for img in images[: min(len(images), 8)]:
-        encode_png(img, 2)
-    enc = (time.perf_counter() - t0) / min(len(images), 8)
-    mp4 = None
-    if args.mp4:
-        import subprocess
+    deform = (time.perf_counter() - t0) / len(states) * 1e3
+    r = SceneRenderer(rig.mesh, width=w, height=h, aa=aa, creases=rig.face.lattice.creases, gl=args.gl)
+    floor = BareDraw(r.glc, poses[-1], rig.mesh.triangles, size)
+    out = np.empty((h, w, 3), dtype=np.uint8)
+    normals = [r.normals(p) for p in poses]
+    k = iter(range(10**9))
 
-        import imageio_ffmpeg
+    def gl_frame():
+        i = next(k) % len(poses)
+        r.set_vertices(poses[i], normals[i])
+        r.render()
+        r.read(out)
 
-        cmd = [imageio_ffmpeg.get_ffmpeg_exe(), "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
-               "-s", f"{w}x{h}", "-r", "24", "-i", "-", "-c:v", "libx264", "-preset", "veryfast", "-crf", "18",
-               "-pix_fmt", "yuv420p", "-f", "null", "-"]  # fmt: skip
-        t0 = time.perf_counter()
-        p = subprocess.Popen(cmd, stdin=subprocess.PIPE)
-        for img in images:
-            p.stdin.write(img.tobytes())
-        p.stdin.close()
-        p.wait()
-        mp4 = (time.perf_counter() - t0) / len(images)
-    tris = len(rig.mesh.triangles)
+    # Alternate the two, so that a change of load hits both alike.
+    gl_ms, floor_ms = [], []
+    for _ in range(3):
+        gl_ms.append(median_ms(gl_frame, max(len(poses) // 3, 4)))
+        floor_ms.append(median_ms(floor, max(len(poses) // 3, 4)))
+    normals_ms = median_ms(lambda: r.normals(poses[-1]), 10)
+    floor.release()
     r.release()
-    row = dict(mesh=label, triangles=tris, size=f"{w}x{h}", setup_s=setup, deform=deform, normals=normals, upload=upload,
-               gl=gl, png=enc, mp4=mp4)
+    row = dict(mesh=label, triangles=len(rig.mesh.triangles), size=f"{w}x{h}", aa=aa, deform=deform, normals=normals_ms,
+               gl=float(np.median(gl_ms)), floor=float(np.median(floor_ms)))
+    row["png"], row["startup"] = end_to_end(rig, lib, states, size, aa, args, mp4=False)
+    row["mp4"] = end_to_end(rig, lib, states, size, aa, args, mp4=True)[0] if args.mp4 else None
     return row
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--frames", type=int, default=24)
-    ap.add_argument("--samples", type=int, default=4)
-    ap.add_argument("--gl", default="auto")
-    ap.add_argument("--sizes", default="640x480,1920x1080")
-    ap.add_argument("--levels", type=int, default=2)
-    ap.add_argument("--mp4", action="store_true")
-    ap.add_argument("--skip-big", action="store_true")
-    args = ap.parse_args()
+def run(args) -> None:
+    from facs_engine.api import load_library, load_rig, resolve_target
+    from facs_engine_plugins.gl.context import create_context
+
     lib = load_library()
-    kinds = default_plugins().actuator_kinds()
-    rig = Rig(lib.face(None), lib.action_units(), kinds)
+    rig = load_rig(library=lib)
     target = resolve_target("smile" if "smile" in lib.timelines else None, lib)
     states = (target.states * (args.frames // max(len(target.states), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]
     meshes = [("default", rig)]
     if not args.skip_big:
         meshes.append((f"refined x{args.levels}", refined_rig(lib, args.levels)))
-    print(f"# {platform.machine()} {os.cpu_count()} cpus, python {platform.python_version()}, load {os.getloadavg()[0]:.2f}, "
-          f"MSAA {args.samples}, {args.frames} frames, gl={args.gl}")
-    hdr = f"{'mesh':14s} {'tris':>7s} {'size':>9s} | {'deform':>13s} {'normals':>13s} {'gl (draw+rb)':>13s} {'png':>13s}" + (
-        f" {'mp4':>13s}" if args.mp4 else "")
-    print(hdr + "\n" + "-" * len(hdr))
+    glc = create_context(args.gl)
+    renderer = glc.renderer
+    glc.release()
+    print(f"# {platform.machine()} {os.cpu_count()} cpus, python {platform.python_version()}, {renderer}, "
+          f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'default')}, encoder threads={args.encode_threads or 'one per core'}, "
+          f"{args.frames} frames, load {os.getloadavg()[0]:.2f} (1 min) at the start")
 
-    def cell(sec):
-        return f"{sec * 1000:6.1f}ms {1 / sec:5.0f}/s" if sec else f"{'-':>13s}"
+    def cell(ms):
+        return f"{ms:6.1f}ms {1e3 / ms:5.0f}/s" if ms else f"{'-':>13s}"
 
+    hdr = (f"{'mesh':12s} {'tris':>6s} {'size':>9s} {'aa':>4s} | {'floor':>13s} | {'gl':>13s} {'/floor':>6s} | "
+           f"{'e2e png':>13s} {'/floor':>6s} {'start s':>7s}" + (f" | {'e2e mp4':>13s} {'/floor':>6s}" if args.mp4 else "")
+           + f" | {'deform':>7s} {'normals':>7s}")
+    print(hdr + "\n" + "-" * len(hdr), flush=True)
     for label, rg in meshes:
         for size in sizes:
-            row = bench(label, rg, states, size, args)
-            line = (f"{row['mesh']:14s} {row['triangles']:7d} {row['size']:>9s} | {cell(row['deform'])} {cell(row['normals'])} "
-                    f"{cell(row['gl'])} {cell(row['png'])}")
-            if args.mp4:
-                line += f" {cell(row['mp4'])}"
-            print(line, flush=True)
+            for aa in args.aa.split(","):
+                row = bench(label, rg, lib, states, size, aa, args)
+                f = row["floor"]
+                line = (f"{row['mesh']:12s} {row['triangles']:6d} {row['size']:>9s} {aa:>4s} | {cell(f)} | {cell(row['gl'])} "
+                        f"{row['gl'] / f:6.2f} | {cell(row['png'])} {row['png'] / f:6.2f} {row['startup']:7.2f}")
+                if args.mp4:
+                    line += f" | {cell(row['mp4'])} {row['mp4'] / f:6.2f}"
+                line += f" | {row['deform']:5.2f}ms {row['normals']:5.2f}ms"
+                print(line, flush=True)
+    print(f"# load {os.getloadavg()[0]:.2f} (1 min) at the end")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=48)
+    ap.add_argument("--sizes", default="640x480,1920x1080")
+    ap.add_argument("--aa", default="fxaa,msaa", help="comma-separated: fxaa, msaa, none")
+    ap.add_argument("--gl", default="auto")
+    ap.add_argument("--levels", type=int, default=2)
+    ap.add_argument("--mp4", action="store_true", help="also time the MP4 (H.264) output end to end")
+    ap.add_argument("--skip-big", action="store_true", help="only the default face")
+    ap.add_argument("--threads", default="", help="comma-separated thread counts, one child run each (e.g. 1,2)")
+    ap.add_argument("--encode-threads", type=int, default=0, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if not args.threads:
+        run(args)
+        return
+    base, skip = [], False
+    for a in sys.argv[1:]:  # the same arguments without --threads
+        if skip or a.startswith("--threads="):
+            skip = False
+            continue
+        if a == "--threads":
+            skip = True
+            continue
+        base.append(a)
+    for n in args.threads.split(","):
+        env = dict(os.environ, LP_NUM_THREADS=n)
+        subprocess.run([sys.executable, __file__, *base, "--encode-threads", n], env=env, check=True)
 
 
 if __name__ == "__main__":

@@ -341,6 +341,7 @@ class SceneRenderer:
             raise FacsError(f"shading {shading!r}: choose one of {', '.join(self.prog)}")
         prog, vao = self.prog[shading], self.vao[shading]
         views = self.viewports(camera)
+        self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
@@ -363,17 +364,43 @@ class SceneRenderer:
                 self.vao_flat.render(ctx.TRIANGLES)
                 ctx.wireframe = False
         if len(views) > 1:  # thin separators between the quadrants
-            line = colour(np.asarray(self.background) * 0.7)
-            W, H = self.render_size
-            wl, hb = self.width // 2, self.height // 2
-            fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
-            fbo.clear(*line, 1.0, viewport=(0, hb * ss - (ss + 1) // 2, W, ss))
+            self._separators(fbo, colour(np.asarray(self.background) * 0.7), ss)
         ctx.disable(ctx.DEPTH_TEST)
         if self.samples:
             ctx.copy_framebuffer(self.fbo_resolved, self.fbo_scene)
         if not self.encoded:
             ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
         self.timings.draw += time.perf_counter() - t0
+
+    def _separators(self, fbo, line, ss: int, flipped: bool = False) -> None:
+        """The lines between the quadrants of the four-view layout (``flipped``: in the upside-down image)."""
+        W, H = self.width * ss, self.height * ss
+        wl, hb = self.width // 2, self.height // 2
+        row = hb * ss - (ss + 1) // 2
+        fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
+        fbo.clear(*line, 1.0, viewport=(0, H - row - ss if flipped else row, W, ss))
+
+    #: Pixels added around the face's rectangle for the FXAA pass (its taps reach 1 pixel, its blend 4).
+    AA_MARGIN = 6
+
+    def _face_rect(self, cam: Camera, viewport: Viewport) -> tuple[int, int, int, int]:
+        """(x, y, w, h) of the image, rows from the top, that can hold the mesh in this view: the
+        projected corners of the current vertices' box, clipped to the viewport; the whole viewport
+        where a corner is behind the camera."""
+        x, y, w, h = viewport
+        top = self.height - (y + h)  # the viewport's first row from the top
+        box = np.array(np.meshgrid(*zip(self._pos.min(axis=0), self._pos.max(axis=0)), indexing="ij")).reshape(3, -1).T
+        clip = np.c_[box, np.ones(8)] @ cam.matrix(w / h).T
+        if not (clip[:, 3] > 1e-9).all():
+            return (x, top, w, h)
+        px = cam.project(box, w, h)
+        m = self.AA_MARGIN
+        x0, y0 = np.floor(px.min(axis=0)).astype(int) - m
+        x1, y1 = np.ceil(px.max(axis=0)).astype(int) + m
+        x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+        if x1 <= x0 or y1 <= y0:
+            return (x, top, 0, 0)
+        return (x + x0, top + y0, x1 - x0, y1 - y0)
 
     def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:
         """Filter the scene image (FXAA, or box filter + sRGB encoding) into ``target`` at ``origin``.
@@ -401,7 +428,20 @@ class SceneRenderer:
         srgb_out = offscreen and not self.encoded  # the sRGB output texture encodes in hardware
         if srgb_out:
             ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
-        vao.render(ctx.TRIANGLES, vertices=3)
+        if offscreen and self.encoded:
+            # FXAA leaves flat background as it is: clear the image to it (nearly free) and filter
+            # only the rectangles that can hold the face (on llvmpipe the pass costs per pixel).
+            bg = tuple(float(c) for c in self.background)
+            target.clear(*bg, 1.0)
+            if len(self._aa_rects) > 1:
+                self._separators(target, tuple(float(c) for c in np.asarray(self.background) * 0.7), 1, flipped=True)
+            for rect in self._aa_rects:
+                if rect[2] > 0 and rect[3] > 0:
+                    target.scissor = rect
+                    vao.render(ctx.TRIANGLES, vertices=3)
+            target.scissor = None
+        else:
+            vao.render(ctx.TRIANGLES, vertices=3)
         if srgb_out:
             ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
 
