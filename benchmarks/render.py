@@ -9,6 +9,9 @@ shipped ``smile`` timeline, repeated or cut to ``--frames``.
 
 Per mesh, size and anti-aliasing mode, in milliseconds per frame and frames/s:
 
+Every figure is the best of several runs (``gl`` and ``floor`` alternate, so load hits both alike);
+``e2e`` is the better of two whole runs.
+
 * floor: one draw of the mesh with a trivial shader into a plain 8-bit target + ``glReadPixels``
   (no lighting, no anti-aliasing, no materials): what the rasteriser costs for this mesh and size;
 * gl: ``SceneRenderer`` upload + draw + anti-aliasing + readback, synchronous (ratio: gl / floor);
@@ -45,14 +48,15 @@ def refined_rig(lib, levels: int):
     return Rig(big, lib.action_units(), default_plugins().actuator_kinds())
 
 
-def median_ms(fn, repeat: int) -> float:
+def best_ms(fn, repeat: int) -> float:
+    """The best of ``repeat`` timed calls, ms (on a shared machine the best is the least disturbed)."""
     fn()
-    ts = []
+    best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts)) * 1e3
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3
 
 
 class BareDraw:
@@ -142,15 +146,16 @@ def bench(label, rig, lib, states, size, aa, args) -> dict:
     # Alternate the two, so that a change of load hits both alike.
     gl_ms, floor_ms = [], []
     for _ in range(3):
-        gl_ms.append(median_ms(gl_frame, max(len(poses) // 3, 4)))
-        floor_ms.append(median_ms(floor, max(len(poses) // 3, 4)))
-    normals_ms = median_ms(lambda: r.normals(poses[-1]), 10)
+        gl_ms.append(best_ms(gl_frame, max(len(poses) // 3, 4)))
+        floor_ms.append(best_ms(floor, max(len(poses) // 3, 4)))
+    normals_ms = best_ms(lambda: r.normals(poses[-1]), 10)
     floor.release()
     r.release()
     row = dict(mesh=label, triangles=len(rig.mesh.triangles), size=f"{w}x{h}", aa=aa, deform=deform, normals=normals_ms,
-               gl=float(np.median(gl_ms)), floor=float(np.median(floor_ms)))
-    row["png"], row["startup"] = end_to_end(rig, lib, states, size, aa, args, mp4=False)
-    row["mp4"] = end_to_end(rig, lib, states, size, aa, args, mp4=True)[0] if args.mp4 else None
+               gl=min(gl_ms), floor=min(floor_ms))
+    runs = [end_to_end(rig, lib, states, size, aa, args, mp4=False) for _ in range(2)]
+    row["png"], row["startup"] = min(runs)
+    row["mp4"] = min(end_to_end(rig, lib, states, size, aa, args, mp4=True)[0] for _ in range(2)) if args.mp4 else None
     return row
 
 
