@@ -2,7 +2,7 @@
 
     python benchmarks/normals.py [--sizes 10000 100000 1000000] [--repeat 30]
 
-Per size: skin points, triangles, ms per frame (median wall time; and the calling thread's CPU time)
+Per size: skin points, triangles, ms per frame (best wall time; and the calling thread's CPU time)
 on 1 and 2 threads, the floor (the bytes the computation must move at the copy bandwidth measured in
 the same run: the gathered corners, the incidence matrix, the face and vertex normals) and the ratio.
 """
@@ -25,7 +25,7 @@ from facs_engine.normals import VertexNormals  # noqa: E402
 
 
 def timed(fn, repeat: int) -> tuple[float, float]:
-    """(median wall ms, median thread CPU ms) of ``fn()``."""
+    """(best wall ms, best thread CPU ms) of ``fn()`` (on a shared machine the best is the least disturbed)."""
     fn()
     wall, cpu = [], []
     for _ in range(repeat):
@@ -33,7 +33,7 @@ def timed(fn, repeat: int) -> tuple[float, float]:
         fn()
         wall.append(time.perf_counter() - t0)
         cpu.append(time.thread_time() - c0)
-    return float(np.median(wall)) * 1e3, float(np.median(cpu)) * 1e3
+    return min(wall) * 1e3, min(cpu) * 1e3
 
 
 def main() -> None:

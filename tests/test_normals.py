@@ -89,3 +89,20 @@ def test_degenerate_faces_do_not_poison_normals():
     n = VertexNormals(4, tris)(verts)
     assert np.isfinite(n).all()
     np.testing.assert_allclose(n[0], [0, 0, 1], atol=1e-6)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_two_threads_and_a_reused_output_give_the_same_normals(lattice, threads):
+    verts, topo = lattice
+    one = VertexNormals(len(verts), topo.triangles, topo, creases=[CREASE], threads=1)
+    many = VertexNormals(len(verts), topo.triangles, topo, creases=[CREASE], threads=threads)
+    assert many.threads == threads
+    out = np.full((len(verts), 3), np.nan, dtype=np.float32)
+    for k in range(2):  # the second call must not see the first call's buffers
+        moved = verts * (1.0 + 0.1 * k)
+        got = many(moved, out=out)
+        assert got is out
+        np.testing.assert_allclose(got, one(moved), atol=1e-6)
+        for v in range(0, len(verts), 7):
+            if topo.row[v] != CREASE:
+                np.testing.assert_allclose(got[v], _expected_plain(moved, topo.triangles, v)[0], atol=1e-5)

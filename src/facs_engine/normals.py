@@ -101,7 +101,8 @@ class VertexNormals:
         np.copyto(self._planes, v.T)
         self._run(self._face_normals)
         self._run(self._vertex_normals)
-        np.copyto(out, self._summed.T)
+        for k in range(3):  # column by column: ~5x faster than copying the transposed (3, V) at once
+            out[:, k] = self._summed[k]
         return out
 
     def _run(self, stage) -> None:
@@ -118,10 +119,12 @@ class VertexNormals:
         ux, uy, uz, wx, wy, wz, tmp = part["work"]
         fx, fy, fz = self._face[:, part["tris"]]
         # u = b - a, w = c - a per axis (corner a's gather lands in the face plane, free until the cross).
+        # mode="clip": the indices were checked once (the mesh's); "raise" with out= buffers the
+        # result to stay atomic, a third slower.
         for plane, u, w, f in zip(self._planes, (ux, uy, uz), (wx, wy, wz), (fx, fy, fz)):
-            np.take(plane, a, out=f)
-            np.take(plane, b, out=u)
-            np.take(plane, c, out=w)
+            np.take(plane, a, out=f, mode="clip")
+            np.take(plane, b, out=u, mode="clip")
+            np.take(plane, c, out=w, mode="clip")
             u -= f
             w -= f
         for f, (p1, p2, m1, m2) in zip((fx, fy, fz), ((uy, wz, uz, wy), (uz, wx, ux, wz), (ux, wy, uy, wx))):
