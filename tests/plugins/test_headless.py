@@ -254,6 +254,27 @@ def test_fxaa_brings_edges_toward_a_supersampled_reference(shipped):
     assert flat_fxaa < flat_none + 0.1, (flat_fxaa, flat_none)
 
 
+@pytest.mark.parametrize("shading", ["gouraud", "phong"])
+def test_shader_encoding_matches_the_hardware_srgb_path(shipped, shading):
+    """aa=none encodes to sRGB in the shader; aa=msaa with no samples stores linear light in an sRGB
+    target: the same geometry and lighting, so the pictures agree but for rounding (and Gouraud's
+    colours being interpolated encoded)."""
+    lib, rig = shipped
+    verts = rig.pose(lib.expression_aus("happiness")).vertices
+    shots = []
+    for settings in ({"aa": "none"}, {"aa": "msaa", "samples": 0}):
+        r = SceneRenderer(rig.mesh, width=160, height=120, creases=rig.face.lattice.creases, shading=shading, **settings)
+        try:
+            assert r.encoded == (settings["aa"] == "none")
+            shots.append(r.image(verts, "front").astype(int))
+        finally:
+            r.release()
+    diff = np.abs(shots[0] - shots[1])
+    assert diff.mean() < 0.5, diff.mean()
+    # Gouraud: up to ~7 of 255 on the few pixels inside large triangles spanning dark to light (eyes).
+    assert np.percentile(diff.max(axis=2), 99.5) <= (2 if shading == "phong" else 8), np.percentile(diff.max(axis=2), 99.5)
+
+
 @pytest.mark.parametrize("gl", ["osmesa", "egl"])
 def test_golden_under_osmesa_and_egl(tiny, gl):
     if not _gl_available(gl):
@@ -290,6 +311,9 @@ def test_no_gl_at_all_names_the_packages(monkeypatch):
 @pytest.mark.parametrize("opts", [
     {"samples": 0, "supersample": 2, "shading": "phong"},
     {"samples": 4, "supersample": 2, "camera": "perspective", "wireframe": True, "background": "#203040"},
+    {"shading": "phong"},  # FXAA, encoded in the fragment shader
+    {"aa": "none", "camera": "four", "wireframe": True, "background": "#203040"},
+    {"aa": "msaa", "samples": 4, "shading": "phong"},
 ])  # fmt: skip
 def test_other_render_paths_produce_a_face(tiny, tmp_path, opts):
     lib, rig, _ = tiny
