@@ -233,7 +233,8 @@ class SceneRenderer:
         self.render_size = (W, H)
         # Linear light is stored sRGB-encoded (8 bits, no banding): with GL_FRAMEBUFFER_SRGB on, writes
         # and the MSAA resolve encode, and sampling decodes. Half-float targets cost llvmpipe about 1.6x
-        # the draw time with 4x MSAA; the hardware encoding itself about 1.3x a plain 8-bit target's.
+        # the draw time with 4x MSAA. The hardware encoding itself costs llvmpipe per fragment, hence the
+        # encoded path (aa fxaa/none) encodes in the shader and writes a plain 8-bit target.
         fmt = _GL_RGBA8 if self.encoded else _GL_SRGB8_ALPHA8
         self.tex_scene = ctx.texture((W, H), 4, internal_format=fmt)
         self.tex_scene.repeat_x = self.tex_scene.repeat_y = False  # FXAA's taps clamp at the border
