@@ -7,12 +7,14 @@ On a crease row (the upper-lid edge) a vertex averages only the two quads of the
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
-from .lattice import SkinTopology
-from .operator import _csr_matvec, _pool
+if TYPE_CHECKING:  # scipy is imported when a normal computation is compiled (back ends import this module early)
+    import scipy.sparse as sp
+
+    from .lattice import SkinTopology
 
 #: Below this many triangles a second thread costs more than it saves.
 THREAD_MIN_TRIANGLES = 40_000
@@ -29,6 +31,8 @@ def face_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 def incidence(n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=()) -> sp.csr_matrix:
     """(V, T) float32 matrix summing each vertex's adjacent face normals, honouring crease rows."""
+    import scipy.sparse as sp
+
     T = len(triangles)
     rows = triangles.ravel()
     cols = np.repeat(np.arange(T), 3)
@@ -69,7 +73,10 @@ class VertexNormals:
 
     def __init__(self, n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=(),
                  threads: int | None = None):
+        from .operator import _csr_matvec
+
         self.triangles = np.ascontiguousarray(triangles)
+        self._matvec = _csr_matvec  # scipy's C++ kernel (releases the GIL), or None
         A = incidence(n_vertices, self.triangles, skin, creases)
         A.sort_indices()
         self.matrix = A
@@ -109,6 +116,8 @@ class VertexNormals:
         if self.threads == 1:
             stage(self._parts[0])
             return
+        from .operator import _pool
+
         jobs = [_pool().submit(stage, part) for part in self._parts[1:]]
         stage(self._parts[0])
         for job in jobs:
@@ -145,10 +154,10 @@ class VertexNormals:
         summed = self._summed[:, rows]
         summed.fill(0.0)
         for k in range(3):
-            if _csr_matvec is None:  # pragma: no cover - a scipy without the private module
+            if self._matvec is None:  # pragma: no cover - a scipy without the private module
                 summed[k] = band @ self._face[k]
             else:
-                _csr_matvec(band.shape[0], band.shape[1], band.indptr, band.indices, band.data, self._face[k], summed[k])
+                self._matvec(band.shape[0], band.shape[1], band.indptr, band.indices, band.data, self._face[k], summed[k])
         norm, sq = part["norm"]
         np.multiply(summed[0], summed[0], out=norm)
         for k in (1, 2):
