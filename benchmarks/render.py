@@ -166,7 +166,8 @@ def run(args) -> None:
     lib = load_library()
     rig = load_rig(library=lib)
     target = resolve_target("smile" if "smile" in lib.timelines else None, lib)
-    states = (target.states * (args.frames // max(len(target.states), 1) + 1))[: args.frames]
+    smile = list(target.states)  # each frame's AU intensities
+    states = (smile * (args.frames // max(len(smile), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]
     meshes = [("default", rig)]
     if not args.skip_big:
