@@ -12,7 +12,9 @@
   Gouraud, per fragment for Phong) and writes a plain 8-bit image that a post-process pass
   (``shaders/fxaa.frag.glsl``) smooths; on a CPU rasteriser that costs a fraction of multisampling.
   ``msaa`` (``samples`` per pixel) and ``supersample`` > 1 keep the scene in linear light in an sRGB
-  target, resolve and box-filter there and encode once at the end. ``none``: the encoded image as drawn.
+  target, resolve and box-filter there and encode once at the end (``fxaa`` with ``supersample`` > 1
+  is that path with ``samples`` MSAA, the look from before FXAA). ``none``: no anti-aliasing but
+  the supersampling asked for.
 * Cavities: the ambient-occlusion bake of :mod:`.occlusion`, per vertex. Back faces are lit two-sided
   but tinted a dark mouth red, so looking into the head through an opening never shows bright skin.
 * Cameras: :mod:`.camera` (the paper's four views and the 2x2 ``four`` layout).
@@ -170,9 +172,11 @@ class SceneRenderer:
 
     def _build(self, mesh: FaceMesh, creases: Iterable[int]) -> None:
         s, ctx = self.settings, self.ctx
-        self.samples = 0 if s.aa != "msaa" or s.samples <= 1 else min(s.samples, int(ctx.max_samples))
         #: True: the scene is drawn sRGB-encoded into a plain 8-bit target (aa fxaa/none, no supersampling).
         self.encoded = s.aa != "msaa" and self.supersample == 1
+        # Multisampled: aa=msaa, and fxaa with supersampling (the linear path, as before FXAA).
+        msaa = s.aa == "msaa" or (s.aa == "fxaa" and self.supersample > 1)
+        self.samples = min(s.samples, int(ctx.max_samples)) if msaa and s.samples > 1 else 0
 
         V = mesh.rest.shape[0]
         self.n_vertices = V

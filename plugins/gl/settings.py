@@ -38,7 +38,9 @@ class RenderSettings(BaseModel):
     camera: CameraName = Field("front", description="the paper's views, or 'four' for all four in a 2x2 layout")
     shading: Literal["gouraud", "phong"] = Field("gouraud", description="per-vertex (the paper's) or per-pixel lighting")
     aa: Literal["fxaa", "msaa", "none"] = Field(
-        "fxaa", description="anti-aliasing: a post-process pass (fast on a CPU rasteriser), multisampling, or none"
+        "fxaa",
+        description="anti-aliasing: a post-process pass (fast on a CPU rasteriser; with supersample > 1, "
+        "MSAA as for msaa), multisampling, or none",
     )
     samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel with aa=msaa (0 or 1: none)")
     supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
