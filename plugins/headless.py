@@ -5,6 +5,8 @@ Output folder layout (``--out DIR``)::
     DIR/<prefix>0000.png    frame 0 (zero-padded to at least 4 digits), written atomically
     DIR/<prefix>0001.png    ...
     DIR/<name>.mp4          with ``--set mp4=true``: the whole sequence at the timeline's fps, H.264
+    DIR/manifest.json       ``complete: true`` only once every file of the run is whole (as the obj back
+                            end's: a run first marks it incomplete and removes temp files of killed runs)
                             (yuv420p); written under a temporary name and renamed at a successful finish
 
 The GL context (EGL or OSMesa, ``--set gl=``), buffers, shaders and framebuffers are made once in
@@ -20,6 +22,7 @@ Rewrite the test goldens with ``python -m facs_engine_plugins.headless --regener
 
 from __future__ import annotations
 
+import json
 import os
 import queue
 import re
@@ -38,7 +41,8 @@ from facs_engine.errors import FacsError
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.hookspecs import hookimpl
 
-from .atomic import is_temp_name, temp_name
+from facs_engine.atomic import is_temp_name, temp_name, write_atomic
+from facs_engine.frame_files import FrameFiles
 from .gl import HEADLESS_PACKAGES, unavailable_reason
 from .gl.settings import RenderSettings
 from .png import write_png
@@ -119,8 +123,13 @@ class Mp4Writer:
         cmd = [
             exe, "-hide_banner", "-loglevel", "error", "-y",
             "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}", "-r", f"{fps:g}", "-i", "-",
-            "-an", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "veryfast",
-            "-crf", str(crf), "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", str(self.tmp),
+            # RGB -> Y'CbCr with the BT.709 matrix, and the stream tagged so, so players decode the colours
+            # the renderer made (untagged, many assume BT.601 and shift skin tones).
+            "-an", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2,scale=out_color_matrix=bt709:out_range=tv",
+            "-c:v", "libx264", "-preset", "veryfast", "-crf", str(crf), "-pix_fmt", "yuv420p",
+            "-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc", "bt709", "-color_range", "tv",
+            "-x264-params", "colorprim=bt709:transfer=bt709:colormatrix=bt709",
+            "-movflags", "+faststart", "-f", "mp4", str(self.tmp),
         ]  # fmt: skip
         self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         self.queue: queue.Queue = queue.Queue(maxsize=8)
@@ -177,6 +186,9 @@ class Mp4Writer:
         self.tmp.replace(self.path)
 
 
+MANIFEST = "manifest.json"
+
+
 class Headless(Backend):
     """Offscreen Gouraud-shaded render of every frame to PNG files and/or an MP4."""
 
@@ -209,6 +221,12 @@ class Headless(Backend):
         # GL first: without a context nothing is written, not even the folder.
         self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
         self.out.mkdir(parents=True, exist_ok=True)
+        # The truth before anything else: an earlier manifest must not vouch for this run's files,
+        # and temp files of killed runs (frames, the MP4, the manifest) go.
+        self._info = info
+        self._mp4_name = f"{_safe_name(info.name)}.mp4" if o.mp4 else None
+        self._write_manifest(complete=False, error="the run has not finished (or was killed)")
+        FrameFiles(self.out, o.prefix, "png", info.frame_count).remove_temp(["*.mp4", MANIFEST])
         self._ring = ImageRing((o.height, o.width, 3))
         self._in_flight = None
         if o.png:
@@ -278,9 +296,25 @@ class Headless(Backend):
                 if renderer is not None:
                     renderer.release()
         if failure is not None and error is None:
+            self._write_manifest(complete=False, error=str(failure) or type(failure).__name__)
             raise failure
-        if error is None and self.options.png:
-            self._remove_stale()
+        if error is not None:
+            self._write_manifest(complete=False, error=str(error) or type(error).__name__)
+            return
+        self._remove_stale()  # frames of earlier runs go, also when this run wrote only an MP4
+        self._write_manifest(complete=True, error=None)
+
+    def _write_manifest(self, complete: bool, error: str | None) -> None:
+        info, o = self._info, self.options
+        manifest = {
+            "format": "facs-engine headless", "version": 1, "name": info.name, "face": info.face,
+            "fps": float(info.fps), "width": o.width, "height": o.height, "frame_count": len(self._written),
+            "frames": list(self._written), "mp4": self._mp4_name if complete else None,
+            "options": o.model_dump(mode="json"), "complete": complete,
+        }  # fmt: skip
+        if error is not None:
+            manifest["error"] = error
+        write_atomic(self.out / MANIFEST, json.dumps(manifest, indent=1, allow_nan=False).encode() + b"\n")
 
     def _remove_stale(self) -> None:
         """Delete ``<prefix><digits>.png`` files of earlier runs that this run did not write, and stray temp files."""
