@@ -79,64 +79,112 @@ class Rig:
     def _compile_muscles(self, actuator_kinds: dict) -> None:
         """Compile every muscle, on each side, through its actuator kind into the operator or the
         non-linear list; sets ``actuators``, ``lower``, ``upper`` and ``operator``."""
-        face, topo = self.face, self.mesh.skin
-        rest = self.mesh.rest[: topo.n_vertices]
+        self._kinds = actuator_kinds
         names: list[str] = []
-        lower: list[float] = []
         upper: list[float] = []
-        f_rows, f_cols, f_data = [], [], []
+        #: Operator column k's non-zeros: (row indices, values); rebuilt per muscle by recompile_muscles.
+        self._columns: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._nonlinear: list[tuple[int, NonlinearForm]] = []
         self._base_index: dict[str, list[tuple[int, str]]] = {}
-        self.n_fibres = 0
-        for mname, mu in face.muscles.items():
+        self._fibre_count: dict[int, int] = {}
+        for mname, mu in self.face.muscles.items():
             if mu.kind not in actuator_kinds:
                 raise FacsError(f"muscle {mname}: unknown actuator kind {mu.kind!r}" + did_you_mean(mu.kind, actuator_kinds))
-            kind = actuator_kinds[mu.kind].cls()
-            params = kind.parse_params(mu.params)
-            bone = np.array([f.bone for f in mu.fibres], dtype=np.float64)
-            skin = np.array([f.skin for f in mu.fibres], dtype=np.float64)
-            # Every muscle acts as a .L and a .R actuator on its own half; the midline points are shared,
-            # so each side moves them at half strength. Otherwise a bilateral muscle whose block reaches
-            # column 0 would move the midline twice as far as its neighbours (a ridge at x = 0). A
-            # midline muscle (fibres on x = 0) is the same thing with identical halves: AU4 moves all
-            # of it, L4 only its left half and the midline at half strength.
-            sides = [("L", f"{mname}.L", bone, skin), ("R", f"{mname}.R", bone * _MIRROR, skin * _MIRROR)]
-            for side, aname, b, s in sides:
-                verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
+            for side in ("L", "R"):
                 k = len(names)
-                names.append(aname)
-                lower.append(-1.0)
+                names.append(f"{mname}.{side}")
                 upper.append(mu.max_stretch)
                 self._base_index.setdefault(mname, []).append((k, side))
-                form = kind.compile(ActuatorContext(aname, side, mu, b, s, verts, rest, params, face, topo))
-                if isinstance(form, FibreForm):
-                    # Fibres of one muscle share its c, so their fields sum into one operator column.
-                    fld = np.asarray(form.weights, dtype=np.float64) @ np.asarray(form.vectors, dtype=np.float64)
-                    self.n_fibres += len(form.vectors)
-                elif isinstance(form, FieldForm):
-                    fld = np.asarray(form.field, dtype=np.float64)
-                if isinstance(form, (FibreForm, FieldForm)):
-                    fld = fld * np.where(topo.side[verts] == 0, 0.5, 1.0)[:, None]
-                    nz = np.flatnonzero(np.any(fld != 0.0, axis=1))
-                    r3 = (verts[nz, None].astype(np.int64) * 3 + np.arange(3)[None, :]).ravel()
-                    f_rows.append(r3)
-                    f_cols.append(np.full(len(r3), k))
-                    f_data.append(fld[nz].ravel())
-                elif isinstance(form, NonlinearForm):
-                    self._nonlinear.append((k, form))
-                else:
-                    raise TypeError(f"actuator kind {mu.kind!r} returned {type(form).__name__}")
+                self._compile_actuator(k, mname, side)
         self.actuators = tuple(names)
-        self.lower = np.asarray(lower, dtype=np.float32)
+        self.lower = np.full(len(names), -1.0, dtype=np.float32)
         self.upper = np.asarray(upper, dtype=np.float32)
-        V = topo.n_vertices
+        self._build_operator()
+
+    def _compile_actuator(self, k: int, mname: str, side: str) -> None:
+        """Compile muscle ``mname`` on ``side`` as actuator ``k`` against the current rest skin."""
+        face, topo = self.face, self.mesh.skin
+        mu = face.muscles[mname]
+        rest = self.mesh.rest[: topo.n_vertices]
+        kind = self._kinds[mu.kind].cls()
+        params = kind.parse_params(mu.params)
+        bone = np.array([f.bone for f in mu.fibres], dtype=np.float64)
+        skin = np.array([f.skin for f in mu.fibres], dtype=np.float64)
+        # Every muscle acts as a .L and a .R actuator on its own half; the midline points are shared,
+        # so each side moves them at half strength. Otherwise a bilateral muscle whose block reaches
+        # column 0 would move the midline twice as far as its neighbours (a ridge at x = 0). A
+        # midline muscle (fibres on x = 0) is the same thing with identical halves: AU4 moves all
+        # of it, L4 only its left half and the midline at half strength.
+        if side == "R":
+            bone, skin = bone * _MIRROR, skin * _MIRROR
+        verts = topo.block_vertices(mu.block.rows, mu.block.cols, side)
+        form = kind.compile(ActuatorContext(f"{mname}.{side}", side, mu, bone, skin, verts, rest, params, face, topo))
+        self._columns.pop(k, None)
+        self._nonlinear = [(kk, f) for kk, f in self._nonlinear if kk != k]
+        self._fibre_count[k] = 0
+        if isinstance(form, FibreForm):
+            # Fibres of one muscle share its c, so their fields sum into one operator column.
+            fld = np.asarray(form.weights, dtype=np.float64) @ np.asarray(form.vectors, dtype=np.float64)
+            self._fibre_count[k] = len(form.vectors)
+        elif isinstance(form, FieldForm):
+            fld = np.asarray(form.field, dtype=np.float64)
+        if isinstance(form, (FibreForm, FieldForm)):
+            fld = fld * np.where(topo.side[verts] == 0, 0.5, 1.0)[:, None]
+            nz = np.flatnonzero(np.any(fld != 0.0, axis=1))
+            r3 = (verts[nz, None].astype(np.int64) * 3 + np.arange(3)[None, :]).ravel()
+            self._columns[k] = (r3, fld[nz].ravel())
+        elif isinstance(form, NonlinearForm):
+            self._nonlinear.append((k, form))
+        else:
+            raise TypeError(f"actuator kind {mu.kind!r} returned {type(form).__name__}")
+
+    def _build_operator(self) -> None:
+        V, K = self.mesh.skin.n_vertices, len(self.actuators)
+        ks = sorted(self._columns)
+        rows = [self._columns[k][0] for k in ks]
+        data = [self._columns[k][1] for k in ks]
+        cols = [np.full(len(self._columns[k][0]), k, dtype=np.int64) for k in ks]
         cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt)  # noqa: E731
+        self.n_fibres = sum(self._fibre_count.values())
         #: The linear part of the deformation (eq. 4 for every muscle, and any other linear kind).
         self.operator = DisplacementOperator(
-            sp.csr_matrix(
-                (cat(f_data, np.float32), (cat(f_rows, np.int64), cat(f_cols, np.int64))), shape=(3 * V, len(names))
-            )
+            sp.csr_matrix((cat(data, np.float32), (cat(rows, np.int64), cat(cols, np.int64))), shape=(3 * V, K))
         )
+
+    def recompile_muscles(self, names, face: FaceRig | None = None) -> None:
+        """Recompile only the muscles ``names`` (both sides), keeping every other actuator's column.
+
+        For an editor: after lattice points inside their blocks moved (:meth:`set_skin_rest`), or with
+        ``face`` (same muscle names, same lattice shape) after their fibres, radius, d or block changed.
+        """
+        if face is not None:
+            if list(face.muscles) != list(self.face.muscles) or face.lattice.shape != self.face.lattice.shape:
+                raise FacsError("recompile_muscles: the face's muscles or lattice shape changed; build a new Rig")
+            self.face = face
+        for mname in names:
+            for k, side in self._base_index[mname]:
+                self.upper[k] = self.face.muscles[mname].max_stretch
+                self._compile_actuator(k, mname, side)
+        self._build_operator()
+
+    def set_skin_rest(self, positions: np.ndarray) -> None:
+        """Move the rest skin to ``positions`` (V_skin, 3) cm (same topology); the muscles compiled
+        before keep their columns until :meth:`recompile_muscles`."""
+        n = self.mesh.n_skin
+        self.mesh.rest[:n] = positions
+        self._rest32[:n] = positions
+
+    def muscles_at(self, vertices) -> list[str]:
+        """Names of the muscles whose lattice block (on either side) holds any of skin ``vertices``."""
+        topo = self.mesh.skin
+        v = np.asarray(list(vertices), dtype=np.int64)
+        r, c = topo.row[v], topo.col[v]
+        out = []
+        for mname, mu in self.face.muscles.items():
+            (r0, r1), (c0, c1) = mu.block.rows, mu.block.cols
+            if np.any((r >= r0) & (r <= r1) & (c >= c0) & (c <= c1)):
+                out.append(mname)
+        return out
 
     # -- AU table ----------------------------------------------------------------------------------
     def _compile_aus(self, aus: dict[int, ActionUnit]) -> None:
