@@ -1,8 +1,9 @@
 """The lattice and the edit state drawn over a shaded view (moderngl lines and points).
 
 Drawn into a :class:`SceneRenderer`'s scene framebuffer after its ``render`` and before its
-``present``, so the scene's depth buffer hides what is behind the head: every line is drawn twice,
-dim where it is hidden and bright where it is seen. Colours are sRGB (the target stores sRGB).
+``present``, so the scene's depth buffer hides what is behind the head. The lattice's own lines are
+drawn where they are seen; the highlights (current row, block, fibres, points) also dimly where they
+are hidden, so a selection behind the head stays in sight. Colours are sRGB (the target stores sRGB).
 
 What is drawn (:meth:`LatticeOverlay.build`): the lattice's rows and columns on both halves, the
 current row highlighted, crease rows, the selected muscle's block, fibres (bone -> skin) and its
@@ -74,16 +75,18 @@ class LatticeOverlay:
         self.ctx = ctx
         self.prog = ctx.program(vertex_shader=_VERT, fragment_shader=_FRAG)
         self.lines = ctx.buffer(reserve=1 << 16, dynamic=True)
+        self.marks = ctx.buffer(reserve=1 << 14, dynamic=True)
         self.points = ctx.buffer(reserve=1 << 12, dynamic=True)
         self.vao_lines = ctx.vertex_array(self.prog, [(self.lines, "3f 4f", "in_pos", "in_col")])
+        self.vao_marks = ctx.vertex_array(self.prog, [(self.marks, "3f 4f", "in_pos", "in_col")])
         self.vao_points = ctx.vertex_array(self.prog, [(self.points, "3f 4f", "in_pos", "in_col")])
-        self.n_lines = self.n_points = 0
+        self.n_lines = self.n_marks = self.n_points = 0
 
     def build(self, session, skin: np.ndarray) -> None:
         """Rebuild the geometry from ``session`` with the skin drawn at ``skin`` (V_skin, 3)."""
         rig = session.rig
         if rig is None:
-            self.n_lines = self.n_points = 0
+            self.n_lines = self.n_marks = self.n_points = 0
             return
         topo = rig.mesh.skin
         n, m = topo.n_rows, topo.n_cols
@@ -97,14 +100,25 @@ class LatticeOverlay:
             parts_pos.append(pos)
             parts_col.append(col)
 
-        for i in range(n):
-            color = CURRENT if i == session.row else (CREASE if i in creases else ROW)
-            add(P[ring[i]], P[np.roll(ring[i], -1)], color)
+        # The lattice: every row round the head, every column, the crown's fan (one colour per row).
+        row_pos = np.stack([P[ring], P[np.roll(ring, -1, axis=1)]], axis=2).reshape(-1, 3)
+        row_col = np.tile(np.asarray(ROW, np.float32), (n, 1))
+        for i in creases:
+            if 0 <= i < n:
+                row_col[i] = CREASE
+        row_col = np.repeat(row_col, 2 * ring.shape[1], axis=0)
         add(P[ring[:-1]].reshape(-1, 3), P[ring[1:]].reshape(-1, 3), COL)
         add(np.repeat(P[topo.crown][None], ring.shape[1], 0), P[ring[0]], COL)
+        parts_pos.insert(0, row_pos)
+        parts_col.insert(0, row_col)
+        self._upload_lines(self.lines, parts_pos, parts_col, "lines")
+        # The highlights.
+        parts_pos, parts_col = [], []
+        if 0 <= session.row < n:
+            add(P[ring[session.row]], P[np.roll(ring[session.row], -1)], CURRENT)
         if session.muscle is not None and session.muscle in rig.face.muscles:
             self._muscle(rig, session.muscle, P, add)
-        self._upload_lines(parts_pos, parts_col)
+        self._upload_lines(self.marks, parts_pos, parts_col, "marks")
 
         pts, cols = [], []
         for p in session.selection:
@@ -146,12 +160,12 @@ class LatticeOverlay:
                     a, b = _circle(skin, mu.radius, axis)
                     add(a, b, SPHERE)
 
-    def _upload_lines(self, parts_pos, parts_col) -> None:
+    def _upload_lines(self, buf, parts_pos, parts_col, what: str) -> None:
         if not parts_pos:
-            self.n_lines = 0
+            setattr(self, f"n_{what}", 0)
             return
         data = np.c_[np.concatenate(parts_pos).astype(np.float32), np.concatenate(parts_col).astype(np.float32)]
-        self._write(self.lines, data, "lines")
+        self._write(buf, data, what)
 
     def _write(self, buf, data: np.ndarray, what: str) -> None:
         raw = np.ascontiguousarray(data, dtype=np.float32).tobytes()
@@ -172,12 +186,14 @@ class LatticeOverlay:
         ctx.enable(ctx.BLEND | ctx.DEPTH_TEST | ctx.PROGRAM_POINT_SIZE)
         ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
         fbo.depth_mask = False  # the overlay never hides the surface or itself
+        self.prog["u_size"].value = point_size
         for func, alpha in ((">", HIDDEN), ("<=", 1.0)):
             ctx.depth_func = func
             self.prog["u_alpha"].value = alpha
-            self.prog["u_size"].value = point_size
-            if self.n_lines:
+            if self.n_lines and alpha == 1.0:
                 self.vao_lines.render(ctx.LINES, vertices=self.n_lines)
+            if self.n_marks:
+                self.vao_marks.render(ctx.LINES, vertices=self.n_marks)
             if self.n_points:
                 self.vao_points.render(ctx.POINTS, vertices=self.n_points)
         ctx.depth_func = "<"
@@ -185,5 +201,5 @@ class LatticeOverlay:
         ctx.disable(ctx.BLEND | ctx.DEPTH_TEST | ctx.PROGRAM_POINT_SIZE)
 
     def release(self) -> None:
-        for obj in (self.vao_lines, self.vao_points, self.lines, self.points, self.prog):
+        for obj in (self.vao_lines, self.vao_marks, self.vao_points, self.lines, self.marks, self.points, self.prog):
             obj.release()

@@ -46,14 +46,14 @@ def nearest(
     camera: Camera, points: np.ndarray, x: float, y: float, width: int, height: int, radius: float = PICK_RADIUS
 ) -> int | None:
     """Index of the point drawn nearest to pixel (x, y) within ``radius`` pixels; among points about
-    as near on screen (within 3 px), the one closest to the camera. None when there is none."""
+    as near on screen (within 1 px: points one behind the other), the one closest to the camera. None when there is none."""
     px, front = project(camera, points, width, height)
     d = np.hypot(px[:, 0] - x, px[:, 1] - y)
     d[~front] = np.inf
     best = float(d.min()) if len(d) else np.inf
     if best > radius:
         return None
-    close = np.flatnonzero(d <= best + 3.0)
+    close = np.flatnonzero(d <= best + 1.0)
     return int(close[np.argmin(depth(camera, np.asarray(points)[close]))])
 
 
