@@ -205,13 +205,9 @@ class Editor:
         cam = self.camera(view)
         topo = s.rig.mesh.skin
         skin = self._skin()
-        i = picking.nearest(cam, skin, x, y, w, h)
-        if i is not None:
-            if i == topo.crown:
-                return ("point", CROWN, False)
-            return ("point", (int(topo.row[i]), int(topo.col[i])), bool(topo.side[i] < 0))
         o, d = picking.ray(cam, x, y, w, h)
         best = None
+        hidden = np.inf
         for part in s.rig.mesh.parts:
             if part.group == "skin":
                 continue
@@ -220,9 +216,17 @@ class Editor:
             centre = verts.mean(axis=0)
             radius = float(np.linalg.norm(verts - centre, axis=1).max())
             t = picking.ray_sphere(o, d, centre, radius)
-            if t is not None and (best is None or t < best[0]):
-                comp = part.name.split(".")[0]
-                best = (t, comp, part.name.endswith(".R"))
+            if t is None:
+                continue
+            if best is None or t < best[0]:
+                best = (t, part.name.split(".")[0], part.name.endswith(".R"))
+            if part.attach == "eye":  # a sphere, exactly: the crossings behind it (its socket) are hidden
+                hidden = min(hidden, float((o + t * d - cam.eye()) @ -cam.direction()) + 0.05)
+        i = picking.nearest(cam, skin, x, y, w, h, hidden_beyond=hidden)
+        if i is not None:
+            if i == topo.crown:
+                return ("point", CROWN, False)
+            return ("point", (int(topo.row[i]), int(topo.col[i])), bool(topo.side[i] < 0))
         return None if best is None else ("component", best[1], best[2])
 
     def select(self, points: Sequence | None = None, *, row: int | None = None, col: int | None = None,
@@ -438,6 +442,10 @@ class Editor:
             self._mouse = {**base, "kind": kind, "start": self.cameras.cameras[view]}
             return
         hit = self._pick(view, vx, vy)
+        if self.tool == "scale" and s.selection and not (shift or ctrl):
+            # The scale tool scales the selection from a drag anywhere in the view (shift/ctrl: select).
+            self._begin_point_drag(base, list(s.selection), s.pivot(), False, "scale")
+            return
         if self.tool == "height" and view in ("front", "side"):
             pts = [(s.row, c) for c in range(s.shape[1])]
             self._begin_point_drag(base, pts, s.point(pts[0]), False, "row height")
@@ -608,10 +616,11 @@ class Editor:
         panels.tool_panel(self, imgui, self._menu_h, wh - self._menu_h)
         self._layout_area()
         rects = self.layout.rects()
-        if self.session is None:
+        if self.session is None or self.session.rig is None:
             panels.load_error(self, imgui, ww, wh)
         else:
             panels.view_labels(self, imgui, rects)
+            panels.muscle_window(self, imgui, ww, self._menu_h)
         ctx = self.ctx
         fw, fh = self.window.framebuffer_size
         ctx.screen.use()

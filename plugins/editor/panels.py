@@ -177,10 +177,21 @@ def _muscles(ed: "Editor", imgui) -> None:
         if imgui.selectable(name, s.muscle == name)[0]:
             ed.select(muscle=name if s.muscle != name else None)
     imgui.end_child()
+    if s.muscle is None:
+        imgui.text_disabled("pick a muscle: its fibres, radius and block show")
+
+
+def muscle_window(ed: "Editor", imgui, right: float, top: float) -> None:
+    """The selected muscle: a, d, fibre ends, the block on the (row, col) grid, the AU preview."""
+    s = ed.session
     name = s.muscle
-    if name is None:
+    muscles = s.doc.data.get("muscles") or {}
+    if name is None or name not in muscles:
         return
     mu = muscles[name]
+    imgui.set_next_window_pos(imgui.ImVec2(right - 6, top + 6), imgui.Cond_.appearing, imgui.ImVec2(1.0, 0.0))
+    imgui.begin(f"Muscle {name}###muscle", None, imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.always_auto_resize)
+    imgui.push_item_width(190)
     base = ("muscles", name)
     changed, a = imgui.drag_float("radius a (cm)", float(mu.get("radius", 1.0)), 0.01, 0.05, 20.0, "%.3f")
     _edit_value(ed, imgui, base + ("radius",), a, changed, f"{name} radius")
@@ -202,6 +213,8 @@ def _muscles(ed: "Editor", imgui) -> None:
             changed, v = imgui.slider_float(ref, float(cur), 0.0, 1.0, "%.2f")
             if changed:
                 ed.preview({ref: v})
+    imgui.pop_item_width()
+    imgui.end()
 
 
 def _block_grid(ed: "Editor", imgui, name: str, block: dict) -> None:
@@ -283,10 +296,14 @@ def load_error(ed: "Editor", imgui, width: float, height: float) -> None:
     imgui.set_next_window_size(imgui.ImVec2(max(width - PANEL_WIDTH - 40, 200), min(height - 80, 400)))
     imgui.begin("Cannot load the face", None, imgui.WindowFlags_.no_collapse)
     imgui.push_text_wrap_pos(0.0)
-    imgui.text_colored(imgui.ImVec4(1, 0.45, 0.4, 1), ed.load_error or "")
+    imgui.text_colored(imgui.ImVec4(1, 0.45, 0.4, 1), ed.load_error or (ed.session.error if ed.session else "") or "")
     imgui.pop_text_wrap_pos()
     imgui.separator()
-    imgui.text_wrapped(f"Fix {ed.path} in a text editor: the editor reloads it when it changes on disk.")
+    if ed.session is None:
+        imgui.text_wrapped(f"Fix {ed.path} in a text editor: the editor reloads it when it changes on disk.")
+    else:
+        imgui.text_wrapped("Fix it in the tool panel (the problems list says where), undo the last edit, or fix "
+                           f"{ed.path} in a text editor: the editor reloads it when it changes on disk.")
     imgui.end()
 
 

@@ -13,6 +13,8 @@ from facs_engine_plugins.gl.camera import Camera
 
 #: How far (pixels) from a point a click still picks it.
 PICK_RADIUS = 10.0
+#: Depth (cm) behind the front-most candidate that still counts as the surface seen.
+LAYER = 1.5
 
 
 def project(camera: Camera, points: np.ndarray, width: int, height: int) -> tuple[np.ndarray, np.ndarray]:
@@ -43,18 +45,23 @@ def ray(camera: Camera, x: float, y: float, width: int, height: int) -> tuple[np
 
 
 def nearest(
-    camera: Camera, points: np.ndarray, x: float, y: float, width: int, height: int, radius: float = PICK_RADIUS
+    camera: Camera, points: np.ndarray, x: float, y: float, width: int, height: int, radius: float = PICK_RADIUS,
+    layer: float = LAYER, hidden_beyond: float = np.inf,
 ) -> int | None:
-    """Index of the point drawn nearest to pixel (x, y) within ``radius`` pixels; among points about
-    as near on screen (within 1 px: points one behind the other), the one closest to the camera. None when there is none."""
-    px, front = project(camera, points, width, height)
+    """Index of the point to pick at pixel (x, y): of the points drawn within ``radius`` pixels, those
+    within ``layer`` cm of the front-most one (the surface the user sees, not the back of the head
+    behind it), and of those the nearest on screen. Points deeper than ``hidden_beyond`` (cm from
+    the camera, e.g. behind an eye the ray hits) are not picked. None when there is none."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    px, front = project(camera, pts, width, height)
     d = np.hypot(px[:, 0] - x, px[:, 1] - y)
-    d[~front] = np.inf
-    best = float(d.min()) if len(d) else np.inf
-    if best > radius:
+    z = depth(camera, pts)
+    ok = front & (d <= radius) & (z <= hidden_beyond)
+    if not ok.any():
         return None
-    close = np.flatnonzero(d <= best + 1.0)
-    return int(close[np.argmin(depth(camera, np.asarray(points)[close]))])
+    cand = np.flatnonzero(ok)
+    cand = cand[z[cand] <= z[cand].min() + layer]
+    return int(cand[np.argmin(d[cand])])
 
 
 def in_box(camera: Camera, points: np.ndarray, box: tuple[float, float, float, float], width: int, height: int) -> np.ndarray:

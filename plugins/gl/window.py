@@ -62,6 +62,7 @@ class Window:
             raise FacsError("the viewer needs a display (DISPLAY is not set): run it under X11, or xvfb-run -a facs-engine view ...")
         if not glfw.init():
             raise FacsError("glfw could not initialise (no usable display?); try xvfb-run -a")
+        _terminate_at_exit(glfw)
         self.glfw = glfw
         glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
         glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
@@ -71,7 +72,6 @@ class Window:
         glfw.window_hint(glfw.SAMPLES, 0)
         self.handle = glfw.create_window(int(width), int(height), title, None, None)
         if not self.handle:
-            glfw.terminate()
             raise FacsError("glfw could not open an OpenGL 3.3 core window")
         glfw.make_context_current(self.handle)
         glfw.swap_interval(0)
@@ -128,4 +128,18 @@ class Window:
     def _destroy(self) -> None:
         self.glfw.destroy_window(self.handle)
         self.handle = None
-        self.glfw.terminate()
+
+
+_TERMINATE_REGISTERED = False
+
+
+def _terminate_at_exit(glfw) -> None:
+    """glfw stays initialised for the process and terminates at exit: under Xvfb/GLX, glfwInit after
+    a glfwTerminate finds no GLXFBConfig once imgui-bundle's own libglfw is loaded (a second window
+    in one process, e.g. the editor after the viewer, would fail)."""
+    global _TERMINATE_REGISTERED
+    if not _TERMINATE_REGISTERED:
+        import atexit
+
+        atexit.register(glfw.terminate)
+        _TERMINATE_REGISTERED = True

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -86,31 +85,6 @@ def _child(out: Path) -> None:
 
 
 # -- the tests ---------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def xvfb():
-    exe = shutil.which("Xvfb")
-    if exe is None:
-        pytest.fail("Xvfb is not installed (apt-get install xvfb; scripts/bootstrap.sh does it as root)")
-    for n in range(91, 160):
-        if Path(f"/tmp/.X{n}-lock").exists() or Path(f"/tmp/.X11-unix/X{n}").exists():
-            continue
-        proc = subprocess.Popen([exe, f":{n}", "-screen", "0", "1280x800x24", "-nolisten", "tcp"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and proc.poll() is None and not Path(f"/tmp/.X11-unix/X{n}").exists():
-            time.sleep(0.05)
-        if proc.poll() is None and Path(f"/tmp/.X11-unix/X{n}").exists():
-            yield f":{n}"
-            proc.terminate()
-            try:
-                proc.wait(5)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-            return
-        proc.kill()
-    pytest.fail("could not start Xvfb on any display :91..:159")
-
-
 @pytest.fixture(scope="module")
 def driven(xvfb, tmp_path_factory):
     out = tmp_path_factory.mktemp("viewer")
