@@ -15,11 +15,11 @@ def _edit_command(args) -> int:
     from facs_engine.api import default_plugins
     from facs_engine.library import Library
 
-    from .gl import unavailable_reason
+    from .gl import VIEWER_PACKAGES, unavailable_reason
     from .gl.window import require_glfw
     from .editor.app import Editor
 
-    why = unavailable_reason(EDITOR_PACKAGES)
+    why = unavailable_reason(VIEWER_PACKAGES)
     if why:
         from facs_engine.errors import FacsError
 
@@ -39,10 +39,6 @@ def _edit_command(args) -> int:
     finally:
         ed.close()
     return 0
-
-
-#: The Python packages the editor needs (the render extra).
-EDITOR_PACKAGES = ("moderngl", "glfw", "imgui_bundle")
 
 
 @hookimpl

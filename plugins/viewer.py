@@ -1,10 +1,10 @@
 """The ``viewer`` back end and the ``facs-engine view`` command: a real window on the animated face.
 
 The window (:class:`facs_engine_plugins.gl.viewer.Viewer`) shows the face with the same renderer as
-the headless back end, plus a side panel drawn in GL:
+the headless back end, plus a side panel in Dear ImGui (imgui-bundle):
 
 * the timeline: frame counter, play/pause state, loop flag, a scrub bar;
-* a slider per AU of the library (0..1, ticks at the FACS letters A-E), and a slider per expression
+* a slider per AU of the library (0..1, shown with its FACS letter A-E), and a slider per expression
   (its weight to blend in). Moving a slider switches from timeline playback to the live pose
   ``clamp(AU sliders + sum of weight * expression AUs, 0, 1)`` posed by the rig.
 

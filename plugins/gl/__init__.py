@@ -8,7 +8,7 @@
 * :mod:`.scene` -- :class:`SceneRenderer`, the renderer both back ends share;
 * :mod:`.context` -- headless contexts (EGL, OSMesa);
 * the viewer: :mod:`.window` (a glfw window and its context), :mod:`.playback` (the timeline),
-  :mod:`.sliders` (the live pose as data), :mod:`.panel` (the side panel drawn in GL),
+  :mod:`.sliders` (the live pose as data), :mod:`.panel` (the side panel in Dear ImGui, :mod:`.imgui_layer`),
   :mod:`.input` (keys and mouse), :mod:`.viewer` (the :class:`Viewer` that composes them).
 
 Nothing here imports moderngl or glfw at module import time; :func:`missing_packages` says whether
@@ -21,7 +21,7 @@ import importlib.util
 
 #: The Python packages of the ``render`` extra each back end needs.
 HEADLESS_PACKAGES = ("moderngl",)
-VIEWER_PACKAGES = ("moderngl", "glfw")
+VIEWER_PACKAGES = ("moderngl", "glfw", "imgui_bundle")
 
 
 def missing_packages(names: tuple[str, ...]) -> list[str]:

@@ -1,7 +1,7 @@
 """The viewer's keyboard and mouse: glfw callbacks turned into :class:`~.viewer.Viewer` actions.
 
-Mouse: left-drag orbits, right- or middle-drag (or shift + left) pans, the wheel zooms; in the panel,
-click or drag a slider, the wheel scrolls the list. Keys: see :data:`KEY_HELP`.
+Mouse: left-drag orbits, right- or middle-drag (or shift + left) pans, the wheel zooms; over the panel
+the events go to ImGui (its sliders, the list's scrolling). Keys: see :data:`KEY_HELP`.
 """
 
 from __future__ import annotations
@@ -34,6 +34,11 @@ class Input:
         glfw.set_mouse_button_callback(h, self._on_button)
         glfw.set_cursor_pos_callback(h, self._on_cursor)
         glfw.set_scroll_callback(h, self._on_scroll)
+        glfw.set_char_callback(h, lambda w, c: self._gui.on_char(c))
+
+    @property
+    def _gui(self):
+        return self.viewer.panel.gui
 
     @property
     def dragging(self) -> bool:
@@ -44,6 +49,9 @@ class Input:
         return x * s, y * s
 
     def _on_key(self, window, key, scancode, action, mods) -> None:
+        self._gui.on_key(key, action, mods)
+        if self._gui.wants_keyboard:
+            return
         if action in (self.glfw.PRESS, self.glfw.REPEAT):
             self.key(key, mods)
 
@@ -83,21 +91,14 @@ class Input:
         elif key in (glfw.KEY_S, glfw.KEY_F12):
             v.save_screenshot()
 
-    def _in_panel(self, x: float) -> bool:
-        v = self.viewer
-        return v.panel_on and x < v.panel_px()
-
     def _on_button(self, window, button, action, mods) -> None:
         glfw, v = self.glfw, self.viewer
         x, y = self._fb_pos(*glfw.get_cursor_pos(window))
+        self._gui.on_button(button, action == glfw.PRESS)
         if action == glfw.RELEASE:
             self._drag = None
             return
-        if self._in_panel(x):
-            sl = v.panel.slider_at(x, y)
-            if sl is not None and button == glfw.MOUSE_BUTTON_LEFT:
-                self._drag = ("slider", x, y, sl)
-                self._set_slider(sl, x)
+        if self._gui.wants_mouse or (v.panel_on and x < v.panel_px()):
             return
         if button == glfw.MOUSE_BUTTON_LEFT and not (mods & glfw.MOD_SHIFT):
             self._drag = ("orbit", x, y, v.camera)
@@ -105,25 +106,13 @@ class Input:
             self._drag = ("pan", x, y, v.camera)
         v.four = False
 
-    def _set_slider(self, sl, x: float) -> None:
-        v = self.viewer
-        value = v.panel.value_at(sl, x)
-        if sl.kind == "scrub":
-            v.seek(int(round(value * (v.frame_count - 1))))
-            v.pause()
-        else:
-            sl.value = value
-            v.go_live()
-
     def _on_cursor(self, window, cx, cy) -> None:
+        self._gui.on_cursor(cx, cy)
         if self._drag is None:
             return
         v = self.viewer
         x, y = self._fb_pos(cx, cy)
         kind, x0, y0, start = self._drag
-        if kind == "slider":
-            self._set_slider(start, x)
-            return
         _, _, w, h = v.view_rect()
         if kind == "orbit":
             v.camera = start.orbited(-(x - x0) * 180.0 / w, (y - y0) * 180.0 / h)
@@ -131,10 +120,10 @@ class Input:
             v.camera = start.panned(-(x - x0) * 2.0 / h, (y - y0) * 2.0 / h)
 
     def _on_scroll(self, window, dx, dy) -> None:
+        self._gui.on_scroll(dx, dy)
         v = self.viewer
         x, _ = self._fb_pos(*self.glfw.get_cursor_pos(window))
-        if self._in_panel(x):
-            v.panel.scroll -= float(dy) * v.panel.row_height * 2
+        if self._gui.wants_mouse or (v.panel_on and x < v.panel_px()):
             return
         v.camera = v.camera.zoomed(0.9 ** float(dy))
         v.four = False

@@ -2,7 +2,7 @@
 
 :class:`Viewer` composes a :class:`.window.Window`, the shared :class:`.scene.SceneRenderer` (resized
 with the window), :class:`.playback.Playback`, the :class:`.sliders.Sliders` and their
-:class:`.panel.SliderPanel`, and :class:`.input.Input`. It is also a Python API (open, ``set_au`` /
+:class:`.panel.SliderPanel` (Dear ImGui), and :class:`.input.Input`. It is also a Python API (open, ``set_au`` /
 ``set_expression``, ``step``, ``seek``, ``key``, ``screenshot`` to a numpy array), which the tests use
 to drive a window under Xvfb.
 """
@@ -87,7 +87,7 @@ class Viewer:
         self.sliders = Sliders(library if rig is not None else None)
         self.panel = self.renderer = None
         try:
-            self.panel = SliderPanel(self.ctx, self.sliders)
+            self.panel = SliderPanel(self.window, self.sliders, self._on_slider)
             self._fit_renderer()
             self.camera = self.renderer.camera(self.view_name)
             self.input = Input(self)
@@ -204,6 +204,15 @@ class Viewer:
         self.panel.scroll_to(s.key)
         self.go_live()
 
+    def _on_slider(self, sl: Slider, value: float) -> None:
+        """The user moved a panel slider: the scrub bar seeks, the others pose live."""
+        if sl.kind == "scrub":
+            self.seek(int(round(value * (self.frame_count - 1))))
+            self.pause()
+        else:
+            sl.value = value
+            self.go_live()
+
     def reset_sliders(self) -> None:
         """Zero the AU and expression sliders and go back to the timeline."""
         self.sliders.reset()
@@ -265,12 +274,11 @@ class Viewer:
         ctx.clear(*PANEL_BG[:3], 1.0)
         x, y, w, h = self.view_rect()
         r.present(screen, origin=(x, y))
-        if self.panel_on:
-            screen.viewport = (0, 0, fw, fh)
-            state = "LIVE" if self.live else ("PLAY" if self.playing else "PAUSE")
-            status = f"{state}  {self.index + 1}/{self.frame_count}  {'LOOP' if self.loop else ''}"
-            title = self.title.replace("facs-engine - ", "")
-            self.panel.draw(fw, fh, self.window.scale, title, status, self.live)
+        screen.viewport = (0, 0, fw, fh)
+        state = "live" if self.live else ("playing" if self.playing else "paused")
+        status = f"{state}  frame {self.index + 1}/{self.frame_count}{'  loop' if self.loop else ''}"
+        title = self.title.replace("facs-engine - ", "")
+        self.panel.draw(title, status, self.live, visible=self.panel_on)
 
     def refresh(self) -> None:
         """Draw, show (swap buffers) and handle pending window events."""

@@ -160,8 +160,8 @@ def test_au_slider_moves_in_the_panel(driven):
     x, y, w, h = state["au12_rect"]
     assert x < 300 and w > 100  # inside the panel
     row = int(y + h / 2)
-    probe = int(x + 0.6 * w)  # filled at 0.8, empty at the frame's AU12 (< 0.6 at frame 0)
-    assert np.abs(after[row, probe].astype(int) - before[row, probe]).max() > 60
+    band = slice(int(x + 0.74 * w), int(x + 0.86 * w))  # the ImGui slider's grab sits at 0.8 after, not before
+    assert np.abs(after[row, band].astype(int) - before[row, band]).max() > 60
     assert state["live_aus"]["AU12"] == 0.8  # the other AUs keep the frame's values
     # The face changed too (live pose).
     assert np.abs(after[:, 300:].astype(int) - before[:, 300:]).max() > 40
