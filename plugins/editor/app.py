@@ -100,6 +100,9 @@ class Editor:
         self.renderers: dict = {}
         self._mesh_key = None
         self._shown = -1
+        self._overlay_key = None
+        self._drawn: dict = {}  # view -> (camera, rect, overlay key) it was last rendered with
+        self._adj = self._adj_key = None
         self._mouse: dict | None = None
         self._last_click = (0.0, None)
         self._disk_check = 0.0
@@ -594,12 +597,14 @@ class Editor:
             self.renderers = {}
             self._mesh_key = key
             self._shown = -1
+            self._drawn = {}
         for view, (x, y, w, h) in rects.items():
             r = self.renderers.get(view)
             if r is not None and (r.width, r.height) == (w, h):
                 continue
             if r is not None:
                 r.release()
+            self._drawn.pop(view, None)
             r = SceneRenderer(mesh, width=w, height=h, samples=0, occlusion=0.0, background=BACKGROUND,
                               creases=creases, context=self.window.glc)  # fmt: skip
             r.set_vertices(s.vertices())
@@ -630,25 +635,78 @@ class Editor:
         if s is not None and s.rig is not None and self.cameras is not None:
             self._fit_renderers(rects)
             t1 = time.perf_counter()
-            if s.version != self._shown:
-                verts = s.vertices()
-                for view in rects:
-                    self.renderers[view].set_vertices(verts)
-                self.overlay.build(s, verts[: s.rig.mesh.n_skin])
-                self._shown = s.version
+            self._draw_views(s, rects, fh)
             t2 = time.perf_counter()
-            for view, rect in rects.items():
-                r = self.renderers[view]
-                cam = self.cameras.camera(view, rect[2] / rect[3])
-                r.render(cam, wireframe=self.wireframe)
-                self.overlay.draw(r.fbo_scene, cam, (rect[2], rect[3]))
-                vx, vy, _, _ = gl_viewport(rect, fh)
-                r.present(ctx.screen, origin=(vx, vy))
-            s.timings["upload"] = t2 - t1
+            s.timings["views"] = t2 - t1
         ctx.screen.use()
         self.gui.render(ctx.screen)
         if s is not None:
             s.timings["draw"] = time.perf_counter() - t0
+
+    def _draw_views(self, s: EditSession, rects: dict, fh: int) -> None:
+        """Render each view into its renderer's image and present it. A view is rendered again only
+        when something it shows changed; when only some vertices moved (a drag), only the rectangle
+        they cover (before and after, with their neighbours, whose normals change) is rendered."""
+        ctx = self.ctx
+        verts = s.vertices()
+        geometry = s.version != self._shown
+        # What the overlay shows besides the geometry: a change there redraws the views whole.
+        key = (tuple(s.selection), s.row, s.muscle, s.landmark, s.component, len(s.doc.undo_stack),
+               len(s.doc.redo_stack), id(s.rig), self.wireframe)  # fmt: skip
+        same_marks = key == self._overlay_key
+        if geometry or not same_marks:
+            self.overlay.build(s, verts[: s.rig.mesh.n_skin])
+            self._overlay_key = key
+            self._shown = s.version
+        for view, rect in rects.items():
+            r = self.renderers[view]
+            cam = self.cameras.camera(view, rect[2] / rect[3])
+            state = (cam, rect, key)
+            dirty = None  # None: the whole view
+            if self._drawn.get(view) == state:
+                moved = np.flatnonzero(np.any(r.vertices != verts, axis=1))
+                if not len(moved):
+                    dirty = ()  # nothing changed: present the image as it is
+                else:
+                    dirty = self._dirty_rect(cam, r, verts, moved, rect[2], rect[3])
+            if dirty != ():
+                r.set_vertices(verts)
+                r.fbo_scene.scissor = dirty  # the scene's clear and draws, and the overlay, stay inside
+                r.render(cam, wireframe=self.wireframe)
+                self.overlay.draw(r.fbo_scene, cam, (rect[2], rect[3]))
+                r.fbo_scene.scissor = None
+                self._drawn[view] = state
+            vx, vy, _, _ = gl_viewport(rect, fh)
+            r.present(ctx.screen, origin=(vx, vy))
+
+    def _dirty_rect(self, cam, r, verts: np.ndarray, moved: np.ndarray, w: int, h: int, pad: int = 10):
+        """GL rectangle (x, y, w, h; y from the bottom) of a view covering the ``moved`` vertices and
+        their neighbours at their old and new places, or None when that is most of the view."""
+        near = np.flatnonzero(self._adjacency()[moved].sum(axis=0).A1 > 0)
+        pts = np.concatenate([r.vertices[near], verts[near]]).astype(np.float64)
+        px, _ = picking.project(cam, pts, w, h)
+        x0, y0 = np.floor(px.min(axis=0)) - pad
+        x1, y1 = np.ceil(px.max(axis=0)) + pad
+        x0, y0, x1, y1 = max(int(x0), 0), max(int(y0), 0), min(int(x1), w), min(int(y1), h)
+        if x1 <= x0 or y1 <= y0:
+            return (0, 0, 1, 1)
+        if (x1 - x0) * (y1 - y0) > 0.6 * w * h:
+            return None
+        return (x0, h - y1, x1 - x0, y1 - y0)
+
+    def _adjacency(self):
+        """(V, V) sparse: vertices sharing a triangle (and each vertex itself), of the current mesh."""
+        mesh = self.session.rig.mesh
+        if self._adj_key != self._mesh_key or self._adj is None:
+            import scipy.sparse as sp
+
+            t = mesh.triangles
+            V = len(mesh.rest)
+            rows = np.concatenate([t[:, a] for a in range(3) for _ in range(3)] + [np.arange(V)])
+            cols = np.concatenate([t[:, b] for _ in range(3) for b in range(3)] + [np.arange(V)])
+            self._adj = sp.csr_matrix((np.ones(len(rows), np.int8), (rows, cols)), shape=(V, V))
+            self._adj_key = self._mesh_key
+        return self._adj
 
     def tick(self) -> None:
         """One pass of the loop: look at the file on disk, draw, swap, handle events."""

@@ -68,6 +68,10 @@ def _child(out: Path, tiny_file: Path) -> None:
         px_per_cm = _px_per_cm(ed, "side")
         mouse_drag("side", at("side", NOSE), -int(round(0.6 * px_per_cm)), 0)
         state["nose_after"] = s.point(NOSE).tolist()
+        # A drag re-renders only the rectangle the moved points cover: the same picture as a full redraw.
+        partial = ed.screenshot("window")
+        ed._drawn.clear()
+        state["partial_vs_full"] = int(np.abs(partial.astype(int) - ed.screenshot("window")).max())
         state["selection_after_nose"] = [list(p) for p in s.selection]
         # 2. Widen the mouth row: click a point of it, R selects the row, the scale tool, drag right.
         mouse_drag("front", at("front", MOUTH_CORNER), 0, 0, steps=1)
@@ -192,6 +196,7 @@ def test_mouse_edits_move_the_nose_widen_the_mouth_and_move_the_eye(driven):
     assert after[0] == 0.0  # still on the midline
     assert 0.4 < after[2] - before[2] < 0.8, (before, after)
     assert abs(after[1] - before[1]) < 0.05
+    assert st["partial_vs_full"] <= 2
     assert st["row_selected"] == 34
     x0, x1 = np.array(st["mouth_row_before"]), np.array(st["mouth_row_after"])
     ratio = x1[1:-1] / x0[1:-1]
