@@ -123,7 +123,7 @@ def skip_reason(command: str) -> str:
     if not IN_VENV and (words[0].startswith("./scripts/") or ".venv/" in command):
         return "the suite is not running in a virtual environment"
     uses_cli = any(w == "facs-engine" or w.endswith("/facs-engine") for w in words)
-    viewer = uses_cli and ("view" in words or _backend_in(words) == "viewer")
+    viewer = uses_cli and ("view" in words or "edit" in words or _backend_in(words) == "viewer")
     gl = viewer or (uses_cli and _backend_in(words) == "headless")
     if gl and importlib.util.find_spec("moderngl") is None:
         return "the OpenGL back ends need the render extra (pip install '.[render]')"
@@ -178,7 +178,7 @@ class Sandbox:
             return Outcome(skipped=reason)
         args = ["bash", "-o", "pipefail", "-c", command]
         words = shlex.split(command, comments=True)
-        if "view" in words or _backend_in(words) == "viewer":
+        if "view" in words or "edit" in words or _backend_in(words) == "viewer":
             return self._window(args)
         return self._process(args)
 

@@ -24,9 +24,9 @@ from ..gl.camera import Framing
 from ..gl.imgui_layer import ImGuiLayer
 from ..gl.window import Window
 from . import panels, picking
-from .document import FaceDocument, new_face_text
+from .document import FaceDocument
 from .layout import Layout, ViewCameras, gl_viewport
-from .session import CROWN, EditSession
+from .session import CROWN, EditSession, resolve_target
 
 WINDOW_SIZE = (1400, 860)
 BACKGROUND = (0.16, 0.17, 0.19)
@@ -34,32 +34,6 @@ BACKGROUND = (0.16, 0.17, 0.19)
 DISK_POLL = 0.5
 #: The view-plane axes each orthographic view drags in (the perspective view: the camera's plane).
 VIEW_AXES = {"front": (0, 1), "top": (0, 2), "side": (2, 1)}
-
-
-def resolve_target(target: str | None, library, from_face: str | None = None) -> tuple[Path, str | None]:
-    """(file to edit, text to start it with, or None to read it) for ``edit TARGET``.
-
-    TARGET is a face file (read; a file that does not exist yet starts as a copy of ``from_face``,
-    named after the file), a face name of the library (its file copied to ``./<name>.yaml`` unless
-    that exists), or None (the default face)."""
-    if target is not None and target.endswith((".yaml", ".yml")):
-        path = Path(target)
-        if path.exists():
-            return path, None
-        source = _face_file(library, from_face)
-        import re
-
-        name = re.sub(r"[^A-Za-z0-9_.-]", "_", path.stem) or "face"
-        return path, new_face_text(source, name)
-    name = target or from_face
-    source = _face_file(library, name)
-    path = Path(f"{library.faces[name].model.face if name else source.stem}.yaml")
-    return (path, None) if path.exists() else (path, source.read_text(encoding="utf-8"))
-
-
-def _face_file(library, name: str | None) -> Path:
-    face = library.face(name)  # FacsError with a suggestion for an unknown name
-    return library.faces[face.face].doc.path
 
 
 class Editor:
@@ -122,7 +96,7 @@ class Editor:
 
     @classmethod
     def open(cls, target: str | None = None, *, library=None, from_face: str | None = None, **kwargs) -> "Editor":
-        """An editor on ``target`` (see :func:`resolve_target`)."""
+        """An editor on ``target`` (see :func:`.session.resolve_target`)."""
         from facs_engine.api import load_library
 
         library = library or load_library()

@@ -121,13 +121,6 @@ class LatticeOverlay:
         self._upload_lines(self.marks, parts_pos, parts_col, "marks")
 
         pts, cols = [], []
-        for p in session.selection:
-            if p[0] < 0:
-                pts.append(P[topo.crown])
-            else:
-                v = topo.index(*p)
-                pts += [P[v], P[topo.mirror[v]]]
-            cols += [SELECTED] * (len(pts) - len(cols))
         landmarks = session.doc.data.get("landmarks") or {}
         for name, lm in landmarks.items():
             try:
@@ -137,6 +130,14 @@ class LatticeOverlay:
             color = LANDMARK_ON if name == session.landmark else LANDMARK
             pts += [P[v], P[topo.mirror[v]]]
             cols += [color, color]
+        # The selection last, so it is drawn over a landmark on the same crossing.
+        for p in session.selection:
+            if p[0] < 0:
+                pts.append(P[topo.crown])
+            else:
+                v = topo.index(*p)
+                pts += [P[v], P[topo.mirror[v]]]
+            cols += [SELECTED] * (len(pts) - len(cols))
         data = np.c_[np.asarray(pts, np.float32).reshape(-1, 3), np.asarray(cols, np.float32).reshape(-1, 4)]
         self._write(self.points, data, "points")
 

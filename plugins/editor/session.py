@@ -15,7 +15,9 @@ moves its designed twin mirrored, so both halves follow live.
 
 from __future__ import annotations
 
+import re
 import time
+from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
 import numpy as np
@@ -24,7 +26,7 @@ from facs_engine.errors import DataError, FacsError, Problem
 from facs_engine.intensity import AURef
 from facs_engine.lattice import mirror_positions
 
-from .document import Change, FaceDocument
+from .document import Change, FaceDocument, new_face_text
 
 #: The crown pole as a selectable point.
 CROWN = (-1, 0)
@@ -63,6 +65,19 @@ class EditSession:
         self._drag: tuple[list[Point], np.ndarray] | None = None
         self._vertices: np.ndarray | None = None
         self.rebuild()
+
+    @classmethod
+    def open(cls, target: str | None = None, *, library=None, from_face: str | None = None) -> "EditSession":
+        """A session on ``target`` (a face file, new or not, or a face name; see :func:`resolve_target`)
+        without a window: the editor's tools for scripts."""
+        from facs_engine.api import default_plugins, load_library
+
+        library = library or load_library()
+        path, text = resolve_target(target, library, from_face)
+        doc = FaceDocument(text, path) if text is not None else FaceDocument.open(path)
+        if text is not None:
+            doc.saved_depth = -1  # not on disk yet
+        return cls(doc, library, default_plugins().actuator_kinds())
 
     # -- geometry ---------------------------------------------------------------------------------
     @property
@@ -347,3 +362,27 @@ class EditSession:
     def save(self, path=None):
         """Save the document (atomic, with a ``.bak``); returns the path written."""
         return self.doc.save(path)
+
+
+def resolve_target(target: str | None, library, from_face: str | None = None) -> tuple[Path, str | None]:
+    """(file to edit, text to start it with, or None to read it) for ``edit TARGET``.
+
+    TARGET is a face file (read; a file that does not exist yet starts as a copy of ``from_face``,
+    named after the file), a face name of the library (its file copied to ``./<name>.yaml`` unless
+    that exists), or None (the default face)."""
+    if target is not None and target.endswith((".yaml", ".yml")):
+        path = Path(target)
+        if path.exists():
+            return path, None
+        source = _face_file(library, from_face)
+        name = re.sub(r"[^A-Za-z0-9_.-]", "_", path.stem) or "face"
+        return path, new_face_text(source, name)
+    name = target or from_face
+    source = _face_file(library, name)
+    path = Path(f"{library.faces[name].model.face if name else source.stem}.yaml")
+    return (path, None) if path.exists() else (path, source.read_text(encoding="utf-8"))
+
+
+def _face_file(library, name: str | None) -> Path:
+    face = library.face(name)  # FacsError with a suggestion for an unknown name
+    return library.faces[face.face].doc.path
