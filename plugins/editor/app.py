@@ -76,6 +76,7 @@ class Editor:
         self._shown = -1
         self._overlay_key = None
         self._drawn: dict = {}  # view -> (camera, rect, overlay key) it was last rendered with
+        self._composite = None  # (layout, framebuffer, texture) the views are presented into
         self._adj = self._adj_key = None
         self._mouse: dict | None = None
         self._last_click = (0.0, None)
@@ -604,23 +605,42 @@ class Editor:
         fw, fh = self.window.framebuffer_size
         ctx.screen.use()
         ctx.screen.viewport = (0, 0, fw, fh)
-        ctx.clear(*BACKGROUND, 1.0)
         s = self.session
         if s is not None and s.rig is not None and self.cameras is not None:
             self._fit_renderers(rects)
             t1 = time.perf_counter()
-            self._draw_views(s, rects, fh)
+            composite = self._fit_composite((fw, fh), rects)
+            self._draw_views(s, rects, fh, composite)
+            ctx.copy_framebuffer(ctx.screen, composite)
             t2 = time.perf_counter()
+        else:
+            ctx.clear(*BACKGROUND, 1.0)
             s.timings["views"] = t2 - t1
         ctx.screen.use()
         self.gui.render(ctx.screen)
         if s is not None:
             s.timings["draw"] = time.perf_counter() - t0
 
-    def _draw_views(self, s: EditSession, rects: dict, fh: int) -> None:
-        """Render each view into its renderer's image and present it. A view is rendered again only
-        when something it shows changed; when only some vertices moved (a drag), only the rectangle
-        they cover (before and after, with their neighbours, whose normals change) is rendered."""
+    def _fit_composite(self, size: tuple[int, int], rects: dict):
+        """The window-sized image the views are presented into (kept between frames, so a frame
+        copies it to the window and re-presents only what changed); cleared when the layout changes."""
+        layout = (size, tuple(sorted(rects.items())))
+        if self._composite is None or self._composite[0] != layout:
+            if self._composite is not None:
+                for obj in self._composite[1:]:
+                    obj.release()
+            tex = self.ctx.texture(size, 4)
+            fbo = self.ctx.framebuffer([tex])
+            fbo.clear(*BACKGROUND, 1.0)
+            self._composite = (layout, fbo, tex)
+            self._drawn = {}
+        return self._composite[1]
+
+    def _draw_views(self, s: EditSession, rects: dict, fh: int, composite) -> None:
+        """Render each view into its renderer's image and present it into ``composite``. A view is
+        rendered again only when something it shows changed; when only some vertices moved (a drag),
+        only the rectangle they cover (before and after, with their neighbours, whose normals change)
+        is rendered and presented."""
         ctx = self.ctx
         verts = s.vertices()
         geometry = s.version != self._shown
@@ -643,30 +663,43 @@ class Editor:
                     dirty = ()  # nothing changed: present the image as it is
                 else:
                     dirty = self._dirty_rect(cam, r, verts, moved, rect[2], rect[3])
-            if dirty != ():
-                r.set_vertices(verts)
-                r.fbo_scene.scissor = dirty  # the scene's clear and draws, and the overlay, stay inside
+            if dirty == ():
+                continue
+            r.set_vertices(verts)
+            vx, vy, vw, vh = gl_viewport(rect, fh)
+            for d in [None] if dirty is None else dirty:
+                r.fbo_scene.scissor = d  # the scene's clear and draws, and the overlay, stay inside
                 r.render(cam, wireframe=self.wireframe)
                 self.overlay.draw(r.fbo_scene, cam, (rect[2], rect[3]))
                 r.fbo_scene.scissor = None
-                self._drawn[view] = state
-            vx, vy, _, _ = gl_viewport(rect, fh)
-            r.present(ctx.screen, origin=(vx, vy))
+                composite.scissor = (vx, vy, vw, vh) if d is None else (vx + d[0], vy + d[1], d[2], d[3])
+                r.present(composite, origin=(vx, vy))
+                composite.scissor = None
+            self._drawn[view] = state
 
     def _dirty_rect(self, cam, r, verts: np.ndarray, moved: np.ndarray, w: int, h: int, pad: int = 10):
-        """GL rectangle (x, y, w, h; y from the bottom) of a view covering the ``moved`` vertices and
-        their neighbours at their old and new places, or None when that is most of the view."""
+        """GL rectangles (x, y, w, h; y from the bottom) of a view covering the ``moved`` vertices and
+        their neighbours at their old and new places -- one per half of the face, as a point and its
+        mirror image move together --, or None when that is most of the view."""
         near = np.flatnonzero(self._adjacency()[moved].sum(axis=0).A1 > 0)
-        pts = np.concatenate([r.vertices[near], verts[near]]).astype(np.float64)
-        px, _ = picking.project(cam, pts, w, h)
-        x0, y0 = np.floor(px.min(axis=0)) - pad
-        x1, y1 = np.ceil(px.max(axis=0)) + pad
-        x0, y0, x1, y1 = max(int(x0), 0), max(int(y0), 0), min(int(x1), w), min(int(y1), h)
-        if x1 <= x0 or y1 <= y0:
-            return (0, 0, 1, 1)
-        if (x1 - x0) * (y1 - y0) > 0.6 * w * h:
+        out = []
+        for half in (r.vertices[near, 0] >= 0, r.vertices[near, 0] < 0):
+            idx = near[half]
+            if not len(idx):
+                continue
+            pts = np.concatenate([r.vertices[idx], verts[idx]]).astype(np.float64)
+            px, _ = picking.project(cam, pts, w, h)
+            x0, y0 = np.floor(px.min(axis=0)) - pad
+            x1, y1 = np.ceil(px.max(axis=0)) + pad
+            x0, y0, x1, y1 = max(int(x0), 0), max(int(y0), 0), min(int(x1), w), min(int(y1), h)
+            if x1 > x0 and y1 > y0:
+                out.append((x0, y0, x1, y1))
+        if len(out) == 2 and _overlap(*out):
+            (a0, b0, a1, b1), (c0, d0, c1, d1) = out
+            out = [(min(a0, c0), min(b0, d0), max(a1, c1), max(b1, d1))]
+        if sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in out) > 0.6 * w * h:
             return None
-        return (x0, h - y1, x1 - x0, y1 - y0)
+        return [(x0, h - y1, x1 - x0, y1 - y0) for x0, y0, x1, y1 in out] or [(0, 0, 1, 1)]
 
     def _adjacency(self):
         """(V, V) sparse: vertices sharing a triangle (and each vertex itself), of the current mesh."""
@@ -709,6 +742,10 @@ class Editor:
         for r in self.renderers.values():
             r.release()
         self.renderers = {}
+        if self._composite is not None:
+            for obj in self._composite[1:]:
+                obj.release()
+            self._composite = None
         for part in (self.overlay, self.gui):
             if part is not None:
                 part.release()
@@ -719,6 +756,10 @@ class Editor:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _overlap(a, b) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def _stamp(path: Path):
