@@ -612,10 +612,9 @@ class Editor:
             composite = self._fit_composite((fw, fh), rects)
             self._draw_views(s, rects, fh, composite)
             ctx.copy_framebuffer(ctx.screen, composite)
-            t2 = time.perf_counter()
+            s.timings["views"] = time.perf_counter() - t1
         else:
             ctx.clear(*BACKGROUND, 1.0)
-            s.timings["views"] = t2 - t1
         ctx.screen.use()
         self.gui.render(ctx.screen)
         if s is not None:
