@@ -13,32 +13,26 @@ from facs_engine.hookspecs import hookimpl
 
 def _edit_command(args) -> int:
     from facs_engine.api import default_plugins
+    from facs_engine.errors import FacsError
     from facs_engine.library import Library
 
     from .gl import VIEWER_PACKAGES, unavailable_reason
-    from .gl.window import require_glfw
+    from .gl.window import have_display, require_glfw, run_and_close
     from .editor.app import Editor
 
     why = unavailable_reason(VIEWER_PACKAGES)
     if why:
-        from facs_engine.errors import FacsError
-
         raise FacsError(f"edit: {why}")
     require_glfw()
+    if not have_display():
+        raise FacsError("edit needs a display (DISPLAY is not set): run it under X11, or xvfb-run -a facs-engine edit ...")
     lib = Library.load([Path(p) for p in args.library], actuator_kinds=default_plugins().actuator_kinds())
     ed = Editor.open(args.face, library=lib, from_face=args.from_face, width=args.width, height=args.height)
-    try:
-        if args.out:
-            ed.path = Path(args.out)
-            if ed.session is not None:
-                ed.session.doc.path = ed.path
-        ed.run(max_frames=args.frames)
-        if args.screenshot:
-            ed.screenshot("window", path=args.screenshot)
-            print(args.screenshot)
-    finally:
-        ed.close()
-    return 0
+    if args.out:
+        ed.path = Path(args.out)
+        if ed.session is not None:
+            ed.session.doc.path = ed.path
+    return run_and_close(ed, args.frames, args.screenshot)
 
 
 @hookimpl

@@ -34,7 +34,7 @@ from facs_engine.hookspecs import hookimpl
 from .gl import VIEWER_PACKAGES, unavailable_reason
 from .gl.settings import RenderSettings
 from .gl.viewer import Viewer
-from .gl.window import have_display, require_glfw
+from .gl.window import have_display, require_glfw, run_and_close
 
 __all__ = ["Viewer", "ViewerBackend", "ViewerOptions"]
 
@@ -115,14 +115,7 @@ def _view_command(args) -> int:
         panel=not args.no_panel, camera=args.camera, playing=not args.paused, shading=args.shading,
         screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
-    try:
-        v.run(max_frames=args.frames)
-        if args.screenshot:
-            v.screenshot("window", path=args.screenshot)
-            print(args.screenshot)
-    finally:
-        v.close()
-    return 0
+    return run_and_close(v, args.frames, args.screenshot)
 
 
 @hookimpl

@@ -26,7 +26,7 @@ from facs_engine.atomic import write_atomic
 from facs_engine.checks import face_findings
 from facs_engine.errors import DataError, FacsError, Problem
 from facs_engine.models.face import FaceRig
-from facs_engine.yamlio import Document, parse_document, validate
+from facs_engine.yamlio import Document, parse_document, read_document, validate
 
 Path_ = tuple  # a key path into the tree: str keys and int indices
 
@@ -117,10 +117,10 @@ class FaceDocument:
     ``path``: the file it was read from (or will be saved to); ``text``: the text it was read from.
     """
 
-    def __init__(self, text: str, path: str | Path):
+    def __init__(self, text: str, path: str | Path, parsed: Document | None = None):
         self.path = Path(path)
         self.text = text
-        doc = parse_document(text, self.path)  # located DataError for bad YAML
+        doc = parsed or parse_document(text, self.path)  # located DataError for bad YAML
         if not isinstance(doc.data, dict) or "face" not in doc.data:
             raise DataError.single(self.path, "not a face file (no 'face:' key)")
         self.data: dict = doc.data
@@ -133,15 +133,9 @@ class FaceDocument:
 
     @classmethod
     def open(cls, path: str | Path) -> "FaceDocument":
-        """Read ``path``; a FacsError/DataError (one clear located line) when it cannot be read."""
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise DataError.single(path, "no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise DataError.single(path, f"cannot read: {exc}") from None
-        return cls(text, path)
+        """Read ``path``; a DataError (one clear located line) when it cannot be read or parsed."""
+        doc = read_document(path)
+        return cls(doc.text, doc.path, parsed=doc)
 
     # -- reading ----------------------------------------------------------------------------------
     def get(self, path: Path_) -> Any:

@@ -143,3 +143,16 @@ def _terminate_at_exit(glfw) -> None:
 
         atexit.register(glfw.terminate)
         _TERMINATE_REGISTERED = True
+
+
+def run_and_close(app, frames: int | None, screenshot: str | None) -> int:
+    """The ``view`` and ``edit`` commands' loop: run ``app`` (a viewer or an editor) until its window
+    closes or ``frames`` were drawn, write the window to ``screenshot`` (a PNG) if given, close it."""
+    try:
+        app.run(max_frames=frames)
+        if screenshot:
+            app.screenshot("window", path=screenshot)
+            print(screenshot)
+    finally:
+        app.close()
+    return 0
