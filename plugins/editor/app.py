@@ -267,6 +267,14 @@ class Editor:
         self.message = f"saved {out}"
         return out
 
+    def run_action(self, action) -> None:
+        """Run a panel action; a user error shows as the panel's message instead of ending the editor."""
+        try:
+            action()
+        except FacsError as exc:
+            self.message = str(exc)
+        self._after_edit()
+
     def save_interactive(self) -> None:
         try:
             self.save()

@@ -62,17 +62,30 @@ def clean(value: Any) -> Any:
     raise TypeError(f"cannot write {type(value).__name__} into a face file")
 
 
+@dataclass(frozen=True)
+class Splice:
+    """A list item inserted at ``index`` of the list at ``path`` (``insert``), or removed from it."""
+
+    path: Path_
+    index: int
+    value: Any
+    insert: bool
+
+    def inverse(self) -> "Splice":
+        return Splice(self.path, self.index, self.value, not self.insert)
+
+
 @dataclass
 class Change:
-    """One undoable edit: ``label`` and ``(path, old, new)`` entries in the order they were made
-    (``old`` is :data:`MISSING` for a key the edit added)."""
+    """One undoable edit: ``label`` and its entries in the order they were made: ``(path, old, new)``
+    (``old`` is :data:`MISSING` for a key the edit added) or a :class:`Splice` (rows, columns)."""
 
     label: str
-    entries: list[tuple[Path_, Any, Any]] = field(default_factory=list)
+    entries: list = field(default_factory=list)
 
     @property
     def paths(self) -> list[Path_]:
-        return [p for p, _, _ in self.entries]
+        return [e.path + (e.index,) if isinstance(e, Splice) else e[0] for e in self.entries]
 
 
 class _Missing:
@@ -179,20 +192,42 @@ class FaceDocument:
             self._open = Change(label or ".".join(map(str, path)))
         ch = self._open
         old = self.get(path) if self.has(path) else MISSING
-        if not any(p == path for p, _, _ in ch.entries):
+        last = ch.entries[-1] if ch.entries else None
+        if isinstance(last, tuple) and last[0] == path:
+            ch.entries[-1] = (path, last[1], value)  # a drag: the same value again and again
+        elif not any(isinstance(e, tuple) and e[0] == path for e in ch.entries) or any(isinstance(e, Splice) for e in ch.entries):
             ch.entries.append((path, old, value))
         else:
-            ch.entries = [(p, o, value if p == path else n) for p, o, n in ch.entries]
+            ch.entries = [(e[0], e[1], value) if isinstance(e, tuple) and e[0] == path else e for e in ch.entries]
         self._write(path, value)
         if alone:
             self.commit()
+
+    def splice(self, path: Path_, index: int, value: Any = None, insert: bool = True) -> None:
+        """Insert ``value`` at ``index`` of the list at ``path``, or remove its item ``index``
+        (``insert=False``), inside the open edit (:meth:`begin`)."""
+        if self._open is None:
+            raise ValueError("splice: begin() an edit first")
+        lst = self.get(path)
+        entry = Splice(path, index, clean(value) if insert else _plain_copy(lst[index]), insert)
+        self._open.entries.append(entry)
+        self._splice(entry)
+
+    def _splice(self, e: Splice) -> None:
+        tree, data = _get(self.tree, e.path), _get(self.data, e.path)
+        if e.insert:
+            tree.insert(e.index, _flow_seq(e.value) if isinstance(e.value, list) else e.value)
+            data.insert(e.index, _plain_copy(e.value))
+        else:
+            del tree[e.index]
+            del data[e.index]
 
     def commit(self) -> Change | None:
         """End the open edit; it joins the undo stack when it changed anything."""
         ch, self._open = self._open, None
         if ch is None:
             return None
-        ch.entries = [(p, o, n) for p, o, n in ch.entries if o != n]
+        ch.entries = [e for e in ch.entries if isinstance(e, Splice) or e[1] != e[2]]
         if not ch.entries:
             return None
         self.undo_stack.append(ch)
@@ -207,8 +242,8 @@ class FaceDocument:
         if not self.undo_stack:
             return None
         ch = self.undo_stack.pop()
-        for path, old, _ in reversed(ch.entries):
-            self._write(path, old)
+        for e in reversed(ch.entries):
+            self._splice(e.inverse()) if isinstance(e, Splice) else self._write(e[0], e[1])
         self.redo_stack.append(ch)
         return ch
 
@@ -217,8 +252,8 @@ class FaceDocument:
         if not self.redo_stack:
             return None
         ch = self.redo_stack.pop()
-        for path, _, new in ch.entries:
-            self._write(path, new)
+        for e in ch.entries:
+            self._splice(e) if isinstance(e, Splice) else self._write(e[0], e[2])
         self.undo_stack.append(ch)
         return ch
 

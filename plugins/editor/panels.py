@@ -104,6 +104,19 @@ def _lattice(ed: "Editor", imgui) -> None:
     imgui.same_line()
     if imgui.button("Clear"):
         ed.select(points=[])
+    col = s.selection[-1][1] if s.selection and s.selection[-1][0] >= 0 else None
+    for label, action in (
+        ("+ row below", lambda: s.insert_row(s.row)),
+        ("- row", lambda: s.delete_row(s.row)),
+        ("+ column after", (lambda: s.insert_column(col)) if col is not None else None),
+        ("- column", (lambda: s.delete_column(col)) if col is not None else None),
+    ):
+        if label != "+ row below":
+            imgui.same_line()
+        imgui.begin_disabled(action is None)
+        if imgui.small_button(label) and action is not None:
+            ed.run_action(action)
+        imgui.end_disabled()
     imgui.text("Tool:")
     for t in TOOLS:
         imgui.same_line()

@@ -290,6 +290,109 @@ class EditSession:
         creases = sorted(set(creases) ^ {row})
         self.set(("lattice", "creases"), creases, f"crease row {row}")
 
+    # -- rows and columns ---------------------------------------------------------------------------
+    def insert_row(self, after: int | None = None) -> None:
+        """A new layer between rows ``after`` and ``after + 1`` (default: the current row), midway;
+        blocks, landmarks, creases, the jaw and index-valued actuator params re-index (as local
+        subdivision does: a block spanning the gap grows by the new row)."""
+        i = self.row if after is None else int(after)
+        n, _ = self.shape
+        if not 0 <= i < n - 1:
+            raise FacsError(f"insert row: rows go between 0 and {n - 1}; after row {i} there is none")
+        new = 0.5 * (self.half[i] + self.half[i + 1])
+        params = np.r_[np.arange(i + 1), i + 0.5, np.arange(i + 1, n)]
+        self.doc.begin(f"insert row after {i}")
+        self.doc.splice(("lattice", "rows"), i + 1, new)
+        self._reindex("rows", lambda v: v + (v > i), lambda a, b: (a + (a > i), b + (b > i)), params)
+        self.doc.commit()
+        self.row = i + 1
+        self.selection = []
+        self.rebuild()
+
+    def delete_row(self, row: int | None = None) -> None:
+        """Remove layer ``row`` (default: the current one); what pointed at it moves to a neighbour."""
+        j = self.row if row is None else int(row)
+        n, _ = self.shape
+        if n <= 2:
+            raise FacsError("delete row: a lattice needs at least 2 rows")
+        keep = lambda v: v - (v > j) if v != j else min(j, n - 2)  # noqa: E731
+        block = lambda a, b: (a - (a > j), max(a - (a > j), b - (b >= j)))  # noqa: E731
+        self.doc.begin(f"delete row {j}")
+        self.doc.splice(("lattice", "rows"), j, insert=False)
+        self._reindex("rows", keep, block, np.r_[np.arange(j), np.arange(j + 1, n)], drop=j)
+        self.doc.commit()
+        self.selection = []
+        self.rebuild()
+
+    def insert_column(self, after: int) -> None:
+        """A new column between columns ``after`` and ``after + 1`` of every row, midway."""
+        n, m = self.shape
+        j = int(after)
+        if not 0 <= j < m - 1:
+            raise FacsError(f"insert column: columns go between 0 and {m - 1}; after column {j} there is none")
+        new = 0.5 * (self.half[:, j] + self.half[:, j + 1])
+        self.doc.begin(f"insert column after {j}")
+        for r in range(n):
+            self.doc.splice(("lattice", "rows", r), j + 1, new[r])
+        self._reindex("cols", lambda v: v + (v > j), lambda a, b: (a + (a > j), b + (b > j)),
+                      np.r_[np.arange(j + 1), j + 0.5, np.arange(j + 1, m)])  # fmt: skip
+        self.doc.commit()
+        self.selection = []
+        self.rebuild()
+
+    def delete_column(self, col: int) -> None:
+        """Remove column ``col`` of every row (not a midline column)."""
+        n, m = self.shape
+        c = int(col)
+        if not 0 < c < m - 1 or m <= 3:
+            raise FacsError(f"delete column: only a side column (1..{m - 2}) can go, and a row keeps at least 3 points")
+        keep = lambda v: v - (v > c) if v != c else c  # noqa: E731
+        block = lambda a, b: (a - (a > c), max(a - (a > c), b - (b >= c)))  # noqa: E731
+        self.doc.begin(f"delete column {c}")
+        for r in range(n):
+            self.doc.splice(("lattice", "rows", r), c, insert=False)
+        self._reindex("cols", keep, block, np.r_[np.arange(c), np.arange(c + 1, m)])
+        self.doc.commit()
+        self.selection = []
+        self.rebuild()
+
+    def _reindex(self, axis: str, index, block, params: np.ndarray, drop: int | None = None) -> None:
+        """Re-index what the face indexes by lattice ``axis`` ("rows" or "cols") inside the open edit:
+        ``index(v)`` maps one index, ``block(a, b)`` a block range, ``params`` is each new index's
+        place in the old lattice (for actuator params, as :func:`facs_engine.subdivision.remap_params`)."""
+        from types import SimpleNamespace
+
+        from facs_engine.subdivision import remap_params
+
+        doc, data = self.doc, self.doc.data
+        key = "row" if axis == "rows" else "col"
+        for name, lm in (data.get("landmarks") or {}).items():
+            if isinstance(lm, dict) and isinstance(lm.get(key), int):
+                doc.set(("landmarks", name, key), index(lm[key]))
+        if axis == "rows" and doc.has(("lattice", "creases")):
+            creases = [index(c) for c in data["lattice"]["creases"] if c != drop]
+            doc.set(("lattice", "creases"), sorted(set(creases)))
+
+        def remap(path: tuple, b: dict) -> None:
+            if isinstance(b, dict) and isinstance(b.get(axis), list) and len(b[axis]) == 2:
+                doc.set(path + (axis,), list(block(*b[axis])))
+
+        for name, mu in (data.get("muscles") or {}).items():
+            old = {k: list(v) for k, v in (mu.get("block") or {}).items()}
+            remap(("muscles", name, "block"), mu.get("block"))
+            if mu.get("params") and old:
+                ident = np.arange(max(self.shape) + 2, dtype=float)
+                rp, cp = (params, ident) if axis == "rows" else (ident, params)
+                ob = SimpleNamespace(rows=tuple(old["rows"]), cols=tuple(old["cols"]))
+                new = remap_params(mu["params"], ob, mu["block"], rp, cp)
+                if new != mu["params"]:
+                    doc.set(("muscles", name, "params"), new)
+        if isinstance(data.get("jaw"), dict):
+            remap(("jaw", "block"), data["jaw"].get("block"))
+        for name, blocks in (data.get("skin_materials") or {}).items():
+            for k, b in enumerate(blocks or []):
+                remap(("skin_materials", name, k), b)
+
     def set_preview(self, intensities: dict) -> None:
         """Pose ``intensities`` ({AURef or "AU12": value}) live on the edited face ({} for the rest)."""
         from facs_engine.intensity import parse_au_ref

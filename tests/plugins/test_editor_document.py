@@ -186,3 +186,34 @@ def test_crown_and_invalid_edits_keep_the_session_alive(lib, default_copy):
     assert any("muscles.procerus.radius" in str(p) for p in s.problems)
     s.undo()
     assert s.rig is not None and s.error is None and s.problems == []
+
+
+def test_insert_and_delete_rows_and_columns_reindex_and_undo(lib, default_copy):
+    s = EditSession(FaceDocument.open(default_copy), lib, default_plugins().actuator_kinds())
+    text0 = s.doc.dumps()
+    n, m = s.shape
+    s.insert_row(26)  # between the nose rows 26 and 27
+    assert s.shape == (n + 1, m) and s.rig is not None and s.problems == []
+    np.testing.assert_allclose(s.half[27], 0.5 * (s.half[26] + s.half[28]))
+    assert s.doc.get(("landmarks", "nose_tip")) == {"row": 28, "col": 0}
+    assert s.doc.get(("landmarks", "nasion")) == {"row": 13, "col": 0}
+    assert s.doc.get(("muscles", "levator_labii_superioris", "block", "rows")) == [26, 38]  # spans the gap: grows
+    assert s.doc.get(("muscles", "zygomaticus_major", "block", "rows")) == [25, 45]
+    assert s.doc.get(("muscles", "procerus", "block", "rows")) == [8, 13]  # above: unchanged
+    assert s.doc.get(("jaw", "block", "rows")) == [39, 53]
+    text = s.doc.dumps()
+    assert "# 27 nose_tip" in text and text.count("\n") == text0.count("\n") + 1  # one new line, comments kept
+    s.insert_column(3)
+    assert s.shape == (n + 1, m + 1) and s.rig is not None and s.problems == []
+    assert s.doc.get(("landmarks", "nostril_wing")) == {"row": 29, "col": 5}
+    s.delete_column(4)
+    s.delete_row(27)
+    assert s.shape == (n, m) and s.problems == []
+    assert s.doc.get(("landmarks", "nose_tip")) == {"row": 27, "col": 0}
+    with pytest.raises(Exception, match="midline|side column"):
+        s.delete_column(0)
+    for _ in range(4):
+        s.undo()
+    assert s.doc.dumps() == text0 and s.shape == (n, m)
+    s.redo()
+    assert s.shape == (n + 1, m)
