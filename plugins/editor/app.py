@@ -170,10 +170,13 @@ class Editor:
 
     def pick(self, view: str, x: float, y: float):
         """What a click at view pixel (x, y) picks: a design point (row, col) (:data:`CROWN` for the
-        pole), ``("component", name)``, or None; the point is on the designed half even when the
-        click was on its mirror image."""
+        pole), ``("component", name)``, ``("fibre", k, "bone" | "skin")`` (an end of the selected
+        muscle's fibre ``k``), or None; the point is on the designed half even when the click was on
+        its mirror image."""
         hit = self._pick(view, x, y)
-        return None if hit is None else (hit[1] if hit[0] == "point" else hit[:2])
+        if hit is None:
+            return None
+        return hit[1] if hit[0] == "point" else (hit[:3] if hit[0] == "fibre" else hit[:2])
 
     def _pick(self, view: str, x: float, y: float):
         s = self.session
@@ -183,6 +186,11 @@ class Editor:
         cam = self.camera(view)
         topo = s.rig.mesh.skin
         skin = self._skin()
+        ends = self._fibre_ends()
+        if ends:
+            k = picking.nearest(cam, np.array([e[3] for e in ends]), x, y, w, h, layer=np.inf)
+            if k is not None:  # the selected muscle's fibre ends come first: they sit among crossings
+                return ("fibre",) + ends[k][:3]
         o, d = picking.ray(cam, x, y, w, h)
         best = None
         hidden = np.inf
@@ -206,6 +214,17 @@ class Editor:
                 return ("point", CROWN, False)
             return ("point", (int(topo.row[i]), int(topo.col[i])), bool(topo.side[i] < 0))
         return None if best is None else ("component", best[1], best[2])
+
+    def _fibre_ends(self) -> list[tuple[int, str, bool, np.ndarray]]:
+        """(fibre, "bone" or "skin", mirrored, position) of the selected muscle's fibre ends, both sides."""
+        s = self.session
+        mu = (s.doc.data.get("muscles") or {}).get(s.muscle) if s.muscle else None
+        out = []
+        for k, f in enumerate((mu or {}).get("fibres") or []):
+            for end in ("bone", "skin"):
+                p = np.asarray(f[end], dtype=np.float64)
+                out += [(k, end, False, p), (k, end, True, p * [-1.0, 1.0, 1.0])]
+        return out
 
     def select(self, points: Sequence | None = None, *, row: int | None = None, col: int | None = None,
                muscle: str | None = "", component: str | None = "", landmark: str | None = "", add: bool = False) -> None:
@@ -439,6 +458,14 @@ class Editor:
         if hit is None:
             self._mouse = {**base, "kind": "box", "x1": x, "y1": y, "add": shift or ctrl}
             return
+        if hit[0] == "fibre":
+            _, k, end, mirrored = hit
+            start = np.asarray(s.doc.get(("muscles", s.muscle, "fibres", k, end)), float)
+            o, d = picking.ray(cam, vx, vy, w, h)
+            s.doc.begin(f"{s.muscle} fibre {k} {end}")
+            self._mouse = {**base, "kind": "fibre", "path": ("muscles", s.muscle, "fibres", k, end), "mirrored": mirrored,
+                           "start": start, "anchor": picking.plane_point(o, d, start * ([-1, 1, 1] if mirrored else 1), cam.direction())}
+            return
         if hit[0] == "component":
             s.component = hit[1]
             s.version += 1
@@ -488,7 +515,7 @@ class Editor:
             self.cameras.orbit(view, x - m["x0"], y - m["y0"], (w, h))
         elif m["kind"] == "box":
             m["x1"], m["y1"] = x, y
-        elif m["kind"] in ("points", "component") and m["moved"]:
+        elif m["kind"] in ("points", "component", "fibre") and m["moved"]:
             rx, ry, _, _ = self.layout.rects()[view]
             cam = m["cam"]
             o, d = picking.ray(cam, x - rx, y - ry, w, h)
@@ -498,6 +525,8 @@ class Editor:
             if m["kind"] == "component":
                 self.session.set(("components", m["name"], "place", "translate"), m["start"] + delta * self._mask())
                 self._after_edit()
+            elif m["kind"] == "fibre":  # recompiles this muscle alone
+                self.session.set(m["path"], m["start"] + delta * self._mask())
             else:
                 self._drag_points(m, delta, x - m["x0"], y - m["y0"])
 
@@ -543,7 +572,7 @@ class Editor:
             s.version += 1
         elif m["kind"] == "points":
             s.end_drag()
-        elif m["kind"] == "component":
+        elif m["kind"] in ("component", "fibre"):
             s.doc.commit()
             s.validate()
 

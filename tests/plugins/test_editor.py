@@ -139,6 +139,14 @@ def _child(out: Path, tiny_file: Path) -> None:
         time.sleep(0.6)
         pump(2)
         state["reloaded"] = s is not ed.session and ed.session.doc.get(("muscles", "frontalis_medial", "max_stretch"))
+        # A fibre's end, dragged in the front view (the selected muscle's ends are picked first).
+        s = ed.session
+        ed.select(muscle="zygomaticus_major")
+        bone = tuple(s.doc.get(("muscles", "zygomaticus_major", "fibres", 0, "bone")))
+        x, y = ed.project("front", bone)
+        state["fibre_pick"] = list(ed.pick("front", x, y))
+        ed.drag("front", (x, y), (x + 0.5 * _px_per_cm(ed, "front"), y))
+        state["fibre_moved"] = [a - b for a, b in zip(s.doc.get(("muscles", "zygomaticus_major", "fibres", 0, "bone")), bone)]
 
     # A face that cannot be loaded: a message in the window, no crash; it loads once fixed.
     bad = out / "broken.yaml"
@@ -216,6 +224,8 @@ def test_block_grid_undo_redo_and_save(driven):
     assert st["message"].startswith("saved ") and st["problems"] == []
     assert st["maximised"] == "perspective" and st["maximised_after"] is None
     assert st["reloaded"] == 0.25
+    assert st["fibre_pick"] == ["fibre", 0, "bone"]
+    assert st["fibre_moved"] == pytest.approx([0.5, 0.0, 0.0], abs=0.06)
 
 
 def test_saved_file_keeps_the_shipped_layout_and_round_trips(driven):
