@@ -12,5 +12,6 @@ With a window (moderngl, glfw, imgui-bundle):
 
 * :mod:`.overlay` -- the lattice, selection, muscles and landmarks drawn over the shaded views;
 * :mod:`.panels` -- the ImGui tool windows (lattice, components, muscles, landmarks, problems);
-* :mod:`.app` -- :class:`Editor`, the window, its input and the scripting API the tests use.
+* :mod:`.app` -- :class:`Editor`, the window, its input and the scripting API the tests use;
+* :mod:`.gallery` -- the README's screenshots.
 """
