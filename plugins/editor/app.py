@@ -730,10 +730,13 @@ class Editor:
             x0, y0, x1, y1 = max(int(x0), 0), max(int(y0), 0), min(int(x1), w), min(int(y1), h)
             if x1 > x0 and y1 > y0:
                 out.append((x0, y0, x1, y1))
-        if len(out) == 2 and _overlap(*out):
+        if len(out) == 2:
+            # One rectangle when it is not much bigger than the two: each costs a pass over the mesh.
             (a0, b0, a1, b1), (c0, d0, c1, d1) = out
-            out = [(min(a0, c0), min(b0, d0), max(a1, c1), max(b1, d1))]
-        if sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in out) > 0.6 * w * h:
+            both = (min(a0, c0), min(b0, d0), max(a1, c1), max(b1, d1))
+            if _area(both) <= 2 * (_area(out[0]) + _area(out[1])):
+                out = [both]
+        if sum(_area(r) for r in out) > 0.6 * w * h:
             return None
         return [(x0, h - y1, x1 - x0, y1 - y0) for x0, y0, x1, y1 in out] or [(0, 0, 1, 1)]
 
@@ -794,8 +797,8 @@ class Editor:
         self.close()
 
 
-def _overlap(a, b) -> bool:
-    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+def _area(r) -> int:
+    return (r[2] - r[0]) * (r[3] - r[1])
 
 
 def _stamp(path: Path):
