@@ -305,7 +305,9 @@ class Headless(Backend):
         self._write_manifest(complete=True, error=None)
 
     def _write_manifest(self, complete: bool, error: str | None) -> None:
-        info, o = self._info, self.options
+        info, o = getattr(self, "_info", None), self.options
+        if info is None:  # start failed before it touched the folder: nothing to vouch for
+            return
         manifest = {
             "format": "facs-engine headless", "version": 1, "name": info.name, "face": info.face,
             "fps": float(info.fps), "width": o.width, "height": o.height, "frame_count": len(self._written),

@@ -241,7 +241,9 @@ def test_saved_file_keeps_the_shipped_layout_and_round_trips(driven):
     # face name, the nose tip's row, the mouth row, the eye and the block: nothing else moved.
     assert len(changed) == 5, [b[k][:80] for k in changed]
     stripped = [x.strip() for x in b]
-    assert "face: mine" in stripped and "block: {rows: [24, 44], cols: [1, 13]}   # rows cheek..mentolabial" in stripped
+    assert "face: mine" in stripped
+    # The block's new value, its comment kept (the spacing before it is the emitter's).
+    assert any(x.startswith("block: {rows: [24, 44], cols: [1, 13]}") and x.endswith("# rows cheek..mentolabial") for x in stripped)
     assert f"    place: {{translate: {st['eye_after']}}}".replace("'", "") in b
     assert [x for x in a if x.lstrip().startswith("#")] == [x for x in b if x.lstrip().startswith("#")]
     doc = FaceDocument.open(out / "saved.yaml")

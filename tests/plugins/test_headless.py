@@ -8,6 +8,8 @@ tests/plugins/test_headless.py -k golden) and look at the PNGs before committing
 
 from __future__ import annotations
 
+import json
+
 import os
 import subprocess
 from pathlib import Path
@@ -413,7 +415,9 @@ def test_failed_run_leaves_no_mp4(tiny, tmp_path):
     with pytest.raises(RuntimeError):
         run_backend(be, info, frames())
     names = sorted(p.name for p in (tmp_path / "o").iterdir())
-    assert names == ["frame_0000.png", "frame_0001.png"], names
+    assert names == ["frame_0000.png", "frame_0001.png", "manifest.json"], names
+    m = json.loads((tmp_path / "o" / "manifest.json").read_text())
+    assert m["complete"] is False and m["error"] == "boom" and m["mp4"] is None
 
 
 def test_failed_start_releases_what_it_made(tiny, tmp_path, monkeypatch):
