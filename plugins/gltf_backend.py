@@ -30,7 +30,6 @@ from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
 from facs_engine.formats import gltf
 from facs_engine.frame import Frame, SequenceInfo
-from facs_engine.hookspecs import hookimpl
 from facs_engine.morphs import JointPose, MorphRig
 from facs_engine.normals import VertexNormals
 from facs_engine.uv import skin_uv
@@ -251,8 +250,3 @@ def _canonical_quaternions(q: np.ndarray) -> np.ndarray:
     # Flipping key f flips its dot product with key f + 1 too, so the signs accumulate.
     flips = np.cumprod(np.r_[1.0, np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0)])
     return q * flips[:, None]
-
-
-@hookimpl
-def register_backends(register):
-    register(GltfBackend)

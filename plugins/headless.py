@@ -33,7 +33,6 @@ from pydantic import Field
 from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
 from facs_engine.frame import Frame, SequenceInfo
-from facs_engine.hookspecs import hookimpl
 
 from .atomic import is_temp_name, temp_name
 from .gl import HEADLESS_PACKAGES, unavailable_reason
@@ -225,11 +224,6 @@ class Headless(Backend):
                 continue
             if self._frame_re.fullmatch(path.name) or (is_temp_name(path.name) and self.options.prefix in path.name):
                 path.unlink(missing_ok=True)
-
-
-@hookimpl
-def register_backends(register):
-    register(Headless)
 
 
 def main(argv: list[str] | None = None) -> int:

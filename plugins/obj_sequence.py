@@ -50,7 +50,6 @@ from facs_engine.formats.obj import (
 )
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.frame_files import FrameFiles
-from facs_engine.hookspecs import hookimpl
 from facs_engine.normals import VertexNormals
 from facs_engine.uv import skin_uv
 
@@ -368,8 +367,3 @@ def _face_runs(mesh: FaceMesh, material_of: dict[tuple[str, str], str], objects)
     ends = np.r_[starts[1:], t]
     runs = [FaceRun(int(a), int(b), labels[lab[a]][0], labels[lab[a]][0], labels[lab[a]][1]) for a, b in zip(starts, ends)]
     return order, runs
-
-
-@hookimpl
-def register_backends(register):
-    register(ObjSequence)

@@ -3,6 +3,11 @@
 :func:`default_plugins` is the process-wide manager (entry points are loaded once per process), as
 llm keeps its own. The core's own plugins (:data:`BUILTIN_PLUGINS`) register through the same hooks
 as third-party ones.
+
+Every command line imports every entry-point module (``--help`` lists the plugins' commands), so an
+entry-point module should import only what its hooks need to be defined, and its heavy parts (numpy,
+pydantic, a Backend subclass) inside the hooks: ``register_backends`` runs only when back ends are
+listed or one is used (``facs_engine_plugins.hooks`` does this for the built-in back ends).
 """
 
 from __future__ import annotations
@@ -10,6 +15,8 @@ from __future__ import annotations
 import importlib
 import importlib.metadata
 import importlib.util
+import os
+import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +43,27 @@ def default_plugins() -> Plugins:
     return _DEFAULT
 
 
+def installed_entry_points(group: str) -> list[tuple[importlib.metadata.EntryPoint, importlib.metadata.Distribution]]:
+    """The entry points of ``group`` with their distributions, from ``sys.path`` without the current folder.
+
+    ``python -m`` and ``python -c`` put the current folder on ``sys.path``; a ``*.dist-info`` (or a
+    build's ``*.egg-info``) lying there must not bring code into a command (issue 10). A distribution
+    found twice counts once, the first on the path (as ``importlib.metadata.entry_points`` does).
+    """
+    here = os.path.realpath(os.curdir)
+    path = [p for p in sys.path if os.path.realpath(p or os.curdir) != here]
+    found, names = [], set()
+    for dist in importlib.metadata.distributions(path=path):
+        eps = dist.entry_points.select(group=group)
+        if not eps:  # read only these distributions' metadata: parsing all of it costs start-up time
+            continue
+        name = re.sub(r"[-_.]+", "-", dist.metadata["Name"] or "").lower()  # PEP 503
+        if name not in names:
+            names.add(name)
+            found.extend((ep, dist) for ep in eps)
+    return found
+
+
 @dataclass(frozen=True)
 class Registered:
     """A registered class and where it came from (for ``facs-engine backends``)."""
@@ -60,17 +88,16 @@ class Plugins:
             self._load_entry_points()
 
     def _load_entry_points(self) -> None:
-        for dist in importlib.metadata.distributions():
-            for ep in dist.entry_points:
-                if ep.group != ENTRY_POINT_GROUP or self.pm.get_plugin(ep.name) is not None:
-                    continue
-                try:
-                    plugin = ep.load()
-                except Exception as exc:  # a broken plugin must not take the others down with it
-                    self.broken[ep.name] = f"{ep.value} ({dist.metadata['Name']} {dist.version}): {type(exc).__name__}: {exc}"
-                    continue
-                self.pm.register(plugin, name=ep.name)
-                self._sources[ep.name] = f"entry point {ep.name} = {ep.value} ({dist.metadata['Name']} {dist.version})"
+        for ep, dist in installed_entry_points(ENTRY_POINT_GROUP):
+            if self.pm.get_plugin(ep.name) is not None:
+                continue
+            try:
+                plugin = ep.load()
+            except Exception as exc:  # a broken plugin must not take the others down with it
+                self.broken[ep.name] = f"{ep.value} ({dist.metadata['Name']} {dist.version}): {type(exc).__name__}: {exc}"
+                continue
+            self.pm.register(plugin, name=ep.name)
+            self._sources[ep.name] = f"entry point {ep.name} = {ep.value} ({dist.metadata['Name']} {dist.version})"
 
     def register(self, plugin: object, name: str | None = None, source: str = "registered from Python") -> None:
         """Register a plugin object (module or class with hook implementations)."""

@@ -467,4 +467,4 @@ def test_registered_through_entry_point():
     found = Plugins().backends()
     assert "obj" in found
     assert found["obj"].cls.__name__ == "ObjSequence"
-    assert "entry point obj = facs_engine_plugins.obj_sequence" in found["obj"].source
+    assert "entry point obj = facs_engine_plugins.hooks.obj" in found["obj"].source
