@@ -48,7 +48,9 @@ def load_library(
     process-wide plugin manager); ``only`` as in :meth:`Library.load`. Raises DataError listing every problem."""
     from .plugins import default_plugins
 
-    kinds = (plugins or default_plugins()).actuator_kinds()
+    # Only faces are checked against the actuator kinds: ``list aus`` needs none (nor their numpy).
+    reads_faces = only is None or "face" in _with_references(only)
+    kinds = (plugins or default_plugins()).actuator_kinds() if reads_faces else None
     return Library.load(paths, shipped=shipped, actuator_kinds=kinds, only=only)
 
 
