@@ -17,7 +17,9 @@ class Strict(BaseModel):
     """Base of every data-file model: unknown keys are errors, values are immutable, numbers are finite
     (no ``.nan``/``.inf``). (Booleans given for numbers are refused by :func:`facs_engine.yamlio.validate`.)"""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # defer_build: a model's validator is built when first used, so a command pays only for the kinds
+    # of file it reads (``list aus`` builds no face, lighting or appearance model).
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, defer_build=True)
 
 
 class Block(Strict):
