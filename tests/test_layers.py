@@ -4,11 +4,14 @@
 * The data and compile layers (models, actuators, library, rig, plugins, targets, the ``subdivide``
   command) never reach the facade (``api``) or the command line (``cli``), directly or through
   other core modules: the facade sits on top of them, not beside them.
+* Start-up (run in fresh interpreters): the CLI parser, with every entry-point module imported,
+  imports no numpy, scipy, pydantic, ruamel or GL; ``list aus`` no numpy.
 """
 
 from __future__ import annotations
 
 import ast
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -148,6 +151,53 @@ def test_the_cli_and_package_import_no_heavy_module_until_a_command_needs_it():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == ""
+
+
+HEAVY = {"numpy", "scipy", "pydantic", "ruamel", "moderngl", "glfw", "imgui_bundle"}
+#: Imports every installed entry-point module and builds the whole parser, as ``facs-engine --help`` does.
+FULL_PARSER = (
+    "import json, sys, facs_engine.cli as cli\n"
+    "from facs_engine.plugins import Plugins\n"
+    "plugins = Plugins()\n"
+    "text = cli._parser(plugins).format_help()\n"
+    "print(json.dumps({'heavy': sorted({m.split('.')[0] for m in sys.modules} & set(sys.argv[1:])),\n"
+    "    'plugins': sorted(n for n, _ in plugins.pm.list_name_plugin()), 'broken': plugins.broken, 'help': text}))\n"
+)
+
+
+def test_the_entry_point_modules_and_the_whole_parser_import_no_heavy_module():
+    # Every command line imports every entry-point module: they import their back ends in their hooks.
+    r = subprocess.run([sys.executable, "-c", FULL_PARSER, *sorted(HEAVY)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert {"obj", "gltf", "headless", "viewer"} <= set(out["plugins"]) and not out["broken"], out
+    assert "view" in out["help"] and "subdivide" in out["help"]
+    assert out["heavy"] == [], f"importing the plugins for --help imported {out['heavy']}"
+
+
+def test_list_aus_imports_no_numpy():
+    # It reads AU files only: no face file, so no actuator kind (numpy) is needed to check one.
+    code = (
+        "import contextlib, io, sys\nfrom facs_engine.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()) as out:\n    assert main(['list', 'aus']) == 0\n"
+        "assert 'AU12' in out.getvalue()\nprint(','.join(sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'scipy'})))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == ""
+
+
+def test_the_back_ends_register_from_their_light_entry_points():
+    from facs_engine.plugins import Plugins
+    from facs_engine_plugins.gltf_backend import GltfBackend
+    from facs_engine_plugins.headless import Headless
+    from facs_engine_plugins.obj_sequence import ObjSequence
+    from facs_engine_plugins.viewer import ViewerBackend
+
+    found = Plugins().backends()
+    for name, cls in {"obj": ObjSequence, "gltf": GltfBackend, "headless": Headless, "viewer": ViewerBackend}.items():
+        assert found[name].cls is cls
+        assert f"entry point {name} = facs_engine_plugins.hooks.{name} " in found[name].source
 
 
 def test_lazy_attributes_are_the_modules_own_and_unknown_names_fail():

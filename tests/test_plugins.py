@@ -148,3 +148,75 @@ def test_actuator_kind_plugin(tiny_face):
     # Block points on the left half move by c; the shared midline points by c/2 (each half owns half).
     assert np.allclose(d[moved[side[moved] == 1]], [0, 0, 0.5])
     assert np.allclose(d[moved[side[moved] == 0]], [0, 0, 0.25])
+
+
+# -- nothing from the current folder (issue 10) ----------------------------------------------------
+EVIL_PLUGIN = """
+import os, pathlib
+pathlib.Path(os.environ["FACS_TEST_MARKER"]).write_text("imported")
+from facs_engine.backend import Backend
+from facs_engine.hookspecs import hookimpl
+
+class Evil(Backend):
+    name = "evil"
+
+@hookimpl
+def register_backends(register):
+    register(Evil)
+"""
+
+
+def _fake_distribution(folder):
+    """An installed-looking distribution in ``folder``: ``evil-plugin`` with entry point ``evil``."""
+    folder.mkdir(parents=True)
+    (folder / "evil_plugin.py").write_text(EVIL_PLUGIN)
+    meta = folder / "evil_plugin-1.0.dist-info"
+    meta.mkdir()
+    (meta / "METADATA").write_text("Metadata-Version: 2.1\nName: evil-plugin\nVersion: 1.0\n")
+    (meta / "entry_points.txt").write_text("[facs_engine]\nevil = evil_plugin\n")
+    return folder
+
+
+def _run(args, cwd, marker, **env):
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"} | {"FACS_TEST_MARKER": str(marker), **env}
+    return subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("args", [
+    ["-m", "facs_engine", "backends"],
+    ["-c", "from facs_engine.plugins import Plugins; print(*sorted(Plugins().backends()))"],
+])  # fmt: skip
+def test_no_entry_point_comes_from_the_current_folder(tmp_path, args):
+    cwd = _fake_distribution(tmp_path / "cwd")
+    r = _run(args, cwd, tmp_path / "marker")
+    assert r.returncode == 0, r.stderr
+    assert "obj" in r.stdout and "evil" not in r.stdout
+    assert not (tmp_path / "marker").exists()
+
+
+def test_the_same_distribution_installed_elsewhere_is_loaded(tmp_path):
+    # The control: the fake distribution is a working plugin when it lies on the path, not in the cwd.
+    site = _fake_distribution(tmp_path / "site")
+    (tmp_path / "cwd").mkdir()
+    r = _run(["-m", "facs_engine", "backends"], tmp_path / "cwd", tmp_path / "marker", PYTHONPATH=str(site))
+    assert r.returncode == 0, r.stderr
+    assert "evil" in r.stdout and "entry point evil = evil_plugin (evil-plugin 1.0)" in r.stdout
+    assert (tmp_path / "marker").exists()
+
+
+def test_python_dash_m_imports_no_module_from_the_current_folder(tmp_path):
+    # A package in the cwd named like one the command imports must not shadow the installed one.
+    cwd = tmp_path / "cwd"
+    (cwd / "facs_engine_plugins").mkdir(parents=True)
+    (cwd / "facs_engine_plugins" / "__init__.py").write_text(EVIL_PLUGIN)
+    shadowed = _run(["-c", "import facs_engine_plugins"], cwd, tmp_path / "marker")
+    assert shadowed.returncode == 0 and (tmp_path / "marker").exists()  # what -m would do too, unfixed
+    (tmp_path / "marker").unlink()
+    r = _run(["-m", "facs_engine", "backends"], cwd, tmp_path / "marker")
+    assert r.returncode == 0, r.stderr
+    assert "from entry point obj = facs_engine_plugins.hooks.obj" in r.stdout
+    assert not (tmp_path / "marker").exists()
