@@ -6,7 +6,8 @@ Each command runs ``--runs`` times as a fresh process (what a user waits for); t
 compared with its goal (issue 8: ``--help`` <= 0.2 s, ``list aus`` <= 0.4 s), with the median and
 the best CPU time (user + system; less sensitive to other processes on a shared machine) beside it,
 the bare interpreter (``python -c pass``) as the floor no command can beat, and ``--help`` without
-the entry-point back ends (what the core itself costs; the rest is the back ends' module imports). ``--explain``
+importing the entry-point modules (what the core itself costs; the rest is those modules' imports,
+light by design: ``facs_engine_plugins.hooks``). ``--explain``
 adds the top-level modules each command imports, by their share of the import time
 (``python -X importtime``), to show what a command still pays for.
 """
@@ -25,10 +26,10 @@ import time
 from pathlib import Path
 
 GOALS = {"--help": 0.2, "list aus": 0.4}
-#: ``--help`` as the CLI builds it, with the core's built-in plugins only (entry points still scanned).
+#: ``--help`` as the CLI builds it, with the core's built-in plugins only (entry points found, not imported).
 CORE_HELP = (
-    "import importlib.metadata as md; from facs_engine.cli import _parser; from facs_engine.plugins import Plugins; "
-    "[ep for d in md.distributions() for ep in d.entry_points]; _parser(Plugins(entry_points=False)).format_help()"
+    "from facs_engine.cli import _parser; from facs_engine.plugins import ENTRY_POINT_GROUP, Plugins, installed_entry_points; "
+    "installed_entry_points(ENTRY_POINT_GROUP); _parser(Plugins(entry_points=False)).format_help()"
 )
 
 
@@ -75,7 +76,7 @@ def main() -> None:
     wall, cpu = timed([sys.executable, "-c", "pass"], args.runs)
     print(f"{'python -c pass':16s} best {min(wall):6.3f} s   cpu {min(cpu):6.3f} s   (the interpreter alone)")
     wall, cpu = timed([sys.executable, "-c", CORE_HELP], args.runs)
-    print(f"{'--help, core':16s} best {min(wall):6.3f} s   cpu {min(cpu):6.3f} s   (no entry points: the back ends' imports excluded)")
+    print(f"{'--help, core':16s} best {min(wall):6.3f} s   cpu {min(cpu):6.3f} s   (entry points found, their modules not imported)")
     for what, goal in GOALS.items():
         wall, cpu = timed(base + what.split(), args.runs)
         best = min(wall)
