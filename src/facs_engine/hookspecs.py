@@ -1,4 +1,9 @@
-"""The plugin hooks of facs-engine (pluggy project name ``facs_engine``)."""
+"""The plugin hooks of facs-engine (pluggy project name ``facs_engine``).
+
+Every command line (``--help`` too) imports every entry-point module, so a plugin's module should
+import only this module at its top and its heavy parts (numpy, pydantic, its Backend classes) inside
+the hooks; see ``facs_engine_plugins.hooks`` for the built-in back ends.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +15,10 @@ hookimpl = pluggy.HookimplMarker("facs_engine")
 
 @hookspec
 def register_backends(register):
-    """Register output back ends: call ``register(BackendClass)`` for each."""
+    """Register output back ends: call ``register(BackendClass)`` for each.
+
+    Called when back ends are listed or one is used, never for ``--help``: import the classes here.
+    """
 
 
 @hookspec
