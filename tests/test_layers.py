@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import ast
-import json
 import subprocess
 import sys
 from pathlib import Path
@@ -154,37 +153,35 @@ def test_the_cli_and_package_import_no_heavy_module_until_a_command_needs_it():
 
 
 HEAVY = {"numpy", "scipy", "pydantic", "ruamel", "moderngl", "glfw", "imgui_bundle"}
-#: Imports every installed entry-point module and builds the whole parser, as ``facs-engine --help`` does.
-FULL_PARSER = (
-    "import json, sys, facs_engine.cli as cli\n"
-    "from facs_engine.plugins import Plugins\n"
-    "plugins = Plugins()\n"
-    "text = cli._parser(plugins).format_help()\n"
-    "print(json.dumps({'heavy': sorted({m.split('.')[0] for m in sys.modules} & set(sys.argv[1:])),\n"
-    "    'plugins': sorted(n for n, _ in plugins.pm.list_name_plugin()), 'broken': plugins.broken, 'help': text}))\n"
-)
+
+
+def heavy_imports(code: str, heavy: set[str]) -> list[str]:
+    """The packages of ``heavy`` imported by running ``code`` (which must succeed) in a fresh interpreter."""
+    probe = f"{code}\nimport sys\nprint(*sorted({{m.split('.')[0] for m in sys.modules}} & set(sys.argv[1:])))\n"
+    r = subprocess.run([sys.executable, "-c", probe, *sorted(heavy)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout.split()
 
 
 def test_the_entry_point_modules_and_the_whole_parser_import_no_heavy_module():
     # Every command line imports every entry-point module: they import their back ends in their hooks.
-    r = subprocess.run([sys.executable, "-c", FULL_PARSER, *sorted(HEAVY)], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    out = json.loads(r.stdout)
-    assert {"obj", "gltf", "headless", "viewer"} <= set(out["plugins"]) and not out["broken"], out
-    assert "view" in out["help"] and "subdivide" in out["help"]
-    assert out["heavy"] == [], f"importing the plugins for --help imported {out['heavy']}"
+    code = (
+        "import facs_engine.cli as cli\nfrom facs_engine.plugins import Plugins\n"
+        "plugins = Plugins()\ntext = cli._parser(plugins).format_help()\n"
+        "assert {'obj', 'gltf', 'headless', 'viewer'} <= {n for n, _ in plugins.pm.list_name_plugin()}, plugins.broken\n"
+        "assert not plugins.broken and 'view' in text and 'subdivide' in text, plugins.broken\n"
+    )
+    assert heavy_imports(code, HEAVY) == []
 
 
 def test_list_aus_imports_no_numpy():
     # It reads AU files only: no face file, so no actuator kind (numpy) is needed to check one.
     code = (
-        "import contextlib, io, sys\nfrom facs_engine.cli import main\n"
+        "import contextlib, io\nfrom facs_engine.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()) as out:\n    assert main(['list', 'aus']) == 0\n"
-        "assert 'AU12' in out.getvalue()\nprint(','.join(sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'scipy'})))\n"
+        "assert 'AU12' in out.getvalue()\n"
     )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == ""
+    assert heavy_imports(code, {"numpy", "scipy"}) == []
 
 
 def test_the_back_ends_register_from_their_light_entry_points():
