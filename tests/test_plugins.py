@@ -178,17 +178,21 @@ def _fake_distribution(folder):
 
 
 def _run(args, cwd, marker, **env):
+    """``python *args`` (or the command ``args`` when it starts with a path) in ``cwd``, no PYTHONPATH unless given."""
     import os
     import subprocess
     import sys
 
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"} | {"FACS_TEST_MARKER": str(marker), **env}
-    return subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True)
+    argv = args if os.path.isabs(args[0]) else [sys.executable, *args]
+    return subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True)
 
 
 @pytest.mark.parametrize("args", [
     ["-m", "facs_engine", "backends"],
     ["-c", "from facs_engine.plugins import Plugins; print(*sorted(Plugins().backends()))"],
+    # the API under another module's `python -m` (pytest's, say): the folder's path first on sys.path
+    ["-c", "import os, sys; sys.path[0] = os.getcwd(); from facs_engine.plugins import Plugins; print(*Plugins().backends())"],
 ])  # fmt: skip
 def test_no_entry_point_comes_from_the_current_folder(tmp_path, args):
     cwd = _fake_distribution(tmp_path / "cwd")
@@ -206,6 +210,23 @@ def test_the_same_distribution_installed_elsewhere_is_loaded(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "evil" in r.stdout and "entry point evil = evil_plugin (evil-plugin 1.0)" in r.stdout
     assert (tmp_path / "marker").exists()
+
+
+@pytest.mark.parametrize("how", ["python -c", "console script"])
+def test_a_folder_on_the_path_counts_also_as_the_current_folder(tmp_path, how):
+    # Only the entry the interpreter adds for the current folder is skipped, not a folder the user put
+    # on the path (PYTHONPATH here; site-packages would be the same) that the command happens to run in.
+    import sys
+    from pathlib import Path
+
+    site = _fake_distribution(tmp_path / "site")
+    script = Path(sys.executable).with_name("facs-engine")
+    if how == "console script" and not script.is_file():
+        pytest.skip("no facs-engine console script beside this interpreter")
+    args = [str(script), "backends"] if how == "console script" else ["-c", "from facs_engine.cli import main; main(['backends'])"]
+    r = _run(args, site, tmp_path / "marker", PYTHONPATH=str(site))
+    assert r.returncode == 0, r.stderr
+    assert "evil" in r.stdout
 
 
 def test_python_dash_m_imports_no_module_from_the_current_folder(tmp_path):

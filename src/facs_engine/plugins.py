@@ -44,14 +44,16 @@ def default_plugins() -> Plugins:
 
 
 def installed_entry_points(group: str) -> list[tuple[importlib.metadata.EntryPoint, importlib.metadata.Distribution]]:
-    """The entry points of ``group`` with their distributions, from ``sys.path`` without the current folder.
+    """The entry points of ``group`` with their distributions, from ``sys.path`` less the current folder
+    that the interpreter put first (``''`` for ``python -c`` and the REPL, its path for ``python -m``).
 
-    ``python -m`` and ``python -c`` put the current folder on ``sys.path``; a ``*.dist-info`` (or a
-    build's ``*.egg-info``) lying there must not bring code into a command (issue 10). A distribution
-    found twice counts once, the first on the path (as ``importlib.metadata.entry_points`` does).
+    A ``*.dist-info`` (or a build's ``*.egg-info``) lying where a command happens to run must not bring
+    code into it (issue 10); folders a user puts on the path (``PYTHONPATH``, site-packages) all count.
+    A distribution found twice counts once, the first on the path (as ``importlib.metadata.entry_points``).
     """
-    here = os.path.realpath(os.curdir)
-    path = [p for p in sys.path if os.path.realpath(p or os.curdir) != here]
+    path = [p for p in sys.path if p]
+    if sys.path and sys.path[0] and os.path.realpath(sys.path[0]) == os.path.realpath(os.curdir):
+        path = path[1:]
     found, names = [], set()
     for dist in importlib.metadata.distributions(path=path):
         eps = dist.entry_points.select(group=group)
