@@ -186,9 +186,9 @@ def tiny(tmp_path_factory):
 GOLDEN_W, GOLDEN_H = 160, 128
 
 
-def _golden_render(rig, lib, camera: str, gl: str) -> np.ndarray:
+def _golden_render(rig, lib, camera: str, gl: str, **settings) -> np.ndarray:
     verts = rig.pose(lib.expression_aus("grin_open")).vertices
-    r = SceneRenderer(rig.mesh, width=GOLDEN_W, height=GOLDEN_H, creases=rig.face.lattice.creases, gl=gl)
+    r = SceneRenderer(rig.mesh, width=GOLDEN_W, height=GOLDEN_H, creases=rig.face.lattice.creases, gl=gl, **settings)
     try:
         return r.image(verts, camera)
     finally:
@@ -214,6 +214,64 @@ def _compare(img: np.ndarray, path: Path) -> None:
 def test_golden_image_per_view(tiny, camera):
     lib, rig, _ = tiny
     _compare(_golden_render(rig, lib, camera, "auto"), GOLDENS / f"tiny_{camera}.png")
+
+
+def test_golden_of_the_msaa_path(tiny):
+    """aa=msaa: 4x multisampling in linear light, the default before FXAA (the golden kept from then)."""
+    lib, rig, _ = tiny
+    _compare(_golden_render(rig, lib, "front", "auto", aa="msaa", samples=4), GOLDENS / "tiny_front_msaa.png")
+
+
+def _edge_error(img: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
+    """Mean absolute error against ``ref`` on its edge pixels (a luma step > 24 of 255), and elsewhere."""
+    lum = ref.astype(float).mean(axis=2)
+    step = np.zeros_like(lum)
+    step[1:-1, 1:-1] = np.maximum(np.abs(lum[2:, 1:-1] - lum[:-2, 1:-1]), np.abs(lum[1:-1, 2:] - lum[1:-1, :-2]))
+    edge = step > 24
+    err = np.abs(img.astype(float) - ref.astype(float)).mean(axis=2)
+    return float(err[edge].mean()), float(err[~edge].mean())
+
+
+def test_fxaa_brings_edges_toward_a_supersampled_reference(shipped):
+    lib, rig = shipped
+    verts = rig.pose(lib.expression_aus("happiness")).vertices
+
+    def shot(**settings):
+        r = SceneRenderer(rig.mesh, width=320, height=240, creases=rig.face.lattice.creases, **settings)
+        try:
+            return r.image(verts, "front")
+        finally:
+            r.release()
+
+    ref = shot(aa="none", supersample=4)  # 16 samples per pixel, box-filtered in linear light
+    edge_none, flat_none = _edge_error(shot(aa="none"), ref)
+    edge_fxaa, flat_fxaa = _edge_error(shot(aa="fxaa"), ref)
+    edge_msaa, _ = _edge_error(shot(aa="msaa", samples=4), ref)
+    assert edge_fxaa < 0.9 * edge_none, (edge_fxaa, edge_none)
+    assert edge_msaa < edge_fxaa, (edge_msaa, edge_fxaa)
+    # Away from edges FXAA leaves the picture alone (no blur of the shading).
+    assert flat_fxaa < flat_none + 0.1, (flat_fxaa, flat_none)
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "phong"])
+def test_shader_encoding_matches_the_hardware_srgb_path(shipped, shading):
+    """aa=none encodes to sRGB in the shader; aa=msaa with no samples stores linear light in an sRGB
+    target: the same geometry and lighting, so the pictures agree but for rounding (and Gouraud's
+    colours being interpolated encoded)."""
+    lib, rig = shipped
+    verts = rig.pose(lib.expression_aus("happiness")).vertices
+    shots = []
+    for settings in ({"aa": "none"}, {"aa": "msaa", "samples": 0}):
+        r = SceneRenderer(rig.mesh, width=160, height=120, creases=rig.face.lattice.creases, shading=shading, **settings)
+        try:
+            assert r.encoded == (settings["aa"] == "none")
+            shots.append(r.image(verts, "front").astype(int))
+        finally:
+            r.release()
+    diff = np.abs(shots[0] - shots[1])
+    assert diff.mean() < 0.5, diff.mean()
+    # Gouraud: up to ~7 of 255 on the few pixels inside large triangles spanning dark to light (eyes).
+    assert np.percentile(diff.max(axis=2), 99.5) <= (2 if shading == "phong" else 8), np.percentile(diff.max(axis=2), 99.5)
 
 
 @pytest.mark.parametrize("gl", ["osmesa", "egl"])
@@ -252,6 +310,9 @@ def test_no_gl_at_all_names_the_packages(monkeypatch):
 @pytest.mark.parametrize("opts", [
     {"samples": 0, "supersample": 2, "shading": "phong"},
     {"samples": 4, "supersample": 2, "camera": "perspective", "wireframe": True, "background": "#203040"},
+    {"shading": "phong"},  # FXAA, encoded in the fragment shader
+    {"aa": "none", "camera": "four", "wireframe": True, "background": "#203040"},
+    {"aa": "msaa", "samples": 4, "shading": "phong"},
 ])  # fmt: skip
 def test_other_render_paths_produce_a_face(tiny, tmp_path, opts):
     lib, rig, _ = tiny
@@ -442,3 +503,12 @@ def test_regenerate_goldens_command_exists():
         [os.sys.executable, "-m", "facs_engine_plugins.headless", "--help"], capture_output=True, text=True, check=True
     )
     assert "--regenerate-goldens" in out.stdout
+
+
+def test_image_ring_reuses_an_image_once_every_user_released_it():
+    ring = headless.ImageRing((2, 3, 3), count=1)
+    first = ring.acquire(users=2)
+    ring.release(first)
+    assert ring._free.empty()  # one user still encoding it
+    ring.release(first)
+    assert ring.acquire(users=1) is first  # the same memory, no new allocation
