@@ -2,7 +2,8 @@
 # Sourced by scripts/demo and scripts/test: makes .venv with the project installed, installing what a
 # fresh Debian machine lacks when run as root: python3-venv, and for the OpenGL back ends (headless,
 # viewer, editor) OSMesa, EGL and Mesa's llvmpipe driver, Xvfb and xdotool (window tests) and the X libraries that the
-# glfw wheel's bundled libglfw loads. Idempotent and quick when nothing changed.
+# glfw wheel's bundled libglfw and Blender's bpy (the glTF/OBJ import tests) load. Idempotent and quick
+# when nothing changed.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -12,7 +13,7 @@ need_apt=()
 "$PY" -c 'import venv, ensurepip' 2>/dev/null || need_apt+=(python3-venv)
 if command -v dpkg-query >/dev/null; then
   for pkg in libosmesa6 libegl1 libegl-mesa0 libgl1 libglx-mesa0 libgl1-mesa-dri xvfb xauth \
-             libx11-6 libxrandr2 libxinerama1 libxcursor1 libxi6 xdotool; do
+             libx11-6 libxrandr2 libxinerama1 libxcursor1 libxi6 xdotool libxkbcommon0 libxxf86vm1 libxfixes3 libxrender1 libsm6; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || need_apt+=("$pkg")
   done
 fi
