@@ -279,8 +279,10 @@ def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
     Numbers are checked first: a boolean where the model wants a number (pydantic would take ``true``
     as 1), and any number beyond ``MAX_MAGNITUDE`` (cm, degrees, seconds: nothing real comes close,
     and such values overflow the float32 geometry)."""
-    bad = [doc.problem(loc, f"a number is expected, not the boolean {str(v).lower()}") for loc, v in booleans_for_numbers(model, doc.data, ())]
-    bad += [doc.problem(loc, f"{v:g} is beyond ±{MAX_MAGNITUDE:g}, the largest magnitude a data file may hold") for loc, v in _huge_numbers(doc.data)]
+    huge, has_bool = _scan_numbers(doc.data)
+    bad = [doc.problem(loc, f"{v:g} is beyond ±{MAX_MAGNITUDE:g}, the largest magnitude a data file may hold") for loc, v in huge]
+    if has_bool:  # the model-guided walk only where a boolean could be misread (most files hold none)
+        bad += [doc.problem(loc, f"a number is expected, not the boolean {str(v).lower()}") for loc, v in booleans_for_numbers(model, doc.data, ())]
     if bad:
         raise DataError(bad)
     try:
@@ -295,18 +297,27 @@ def validate(doc: Document, model: type[BaseModel]) -> BaseModel:
 MAX_MAGNITUDE = 1e6
 
 
-def _huge_numbers(data: Any) -> Iterable[tuple[tuple, float]]:
-    """(loc, value) of the numbers in ``data`` whose magnitude exceeds MAX_MAGNITUDE (NaN and inf are
-    left to the models, which refuse them as not finite)."""
+def _scan_numbers(data: Any) -> tuple[list[tuple[tuple, float]], bool]:
+    """One pass over ``data``: (loc, value) of every number whose magnitude exceeds MAX_MAGNITUDE (NaN
+    and inf are left to the models, which refuse them as not finite), and whether any boolean occurs."""
+    huge: list[tuple[tuple, float]] = []
+    has_bool = False
     stack: list[tuple[Any, tuple]] = [(data, ())]
     while stack:
         node, loc = stack.pop()
         if isinstance(node, dict):
             stack.extend((v, loc + (k,)) for k, v in node.items())
         elif isinstance(node, list):
+            if node and all(type(x) is float for x in node):  # a point or a row of numbers: no descent
+                if any(abs(x) > MAX_MAGNITUDE and abs(x) != float("inf") for x in node):
+                    huge += [(loc + (i,), x) for i, x in enumerate(node) if abs(x) > MAX_MAGNITUDE and abs(x) != float("inf")]
+                continue
             stack.extend((v, loc + (i,)) for i, v in enumerate(node))
-        elif isinstance(node, (int, float)) and not isinstance(node, bool) and abs(node) > MAX_MAGNITUDE and abs(node) != float("inf"):
-            yield loc, float(node)
+        elif isinstance(node, bool):
+            has_bool = True
+        elif isinstance(node, (int, float)) and abs(node) > MAX_MAGNITUDE and abs(node) != float("inf"):
+            huge.append((loc, float(node)))
+    return huge, has_bool
 
 
 def booleans_for_numbers(annotation: Any, value: Any, loc: tuple) -> Iterable[tuple[tuple, bool]]:
