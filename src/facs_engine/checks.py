@@ -13,6 +13,18 @@ Loc = tuple
 Finding = tuple[Loc, str]
 
 
+def _rows_to_check(rows: list, regular: bool) -> Iterator[tuple[int, list]]:
+    """(index, row) of the rows that may break the midline / designed-side rule: all of them, or, for a
+    regular lattice, only those a quick pass over the x coordinates flags (10^5 points in milliseconds)."""
+    if not regular:
+        yield from enumerate(rows)
+        return
+    for i, row in enumerate(rows):
+        xs = [p[0] for p in row]
+        if abs(xs[0]) > 1e-9 or abs(xs[-1]) > 1e-9 or min(xs[1:-1], default=1.0) <= 0:
+            yield i, row
+
+
 def face_findings(face: FaceRig, actuator_kinds: dict | None = None) -> Iterator[Finding]:
     """Yield (location, message) for every problem of a structurally valid face file."""
     lat = face.lattice
@@ -27,7 +39,7 @@ def face_findings(face: FaceRig, actuator_kinds: dict | None = None) -> Iterator
         return
     if abs(lat.crown[0]) > 1e-9:
         yield ("lattice", "crown", 0), f"the crown lies on the midline: x must be 0, got {lat.crown[0]:g}"
-    for i, row in enumerate(lat.rows):
+    for i, row in _rows_to_check(lat.rows, regular):
         for j, p in enumerate(row):
             if j in (0, len(row) - 1) and abs(p[0]) > 1e-9:
                 yield ("lattice", "rows", i, j, 0), f"column {j} is a midline column: x must be 0, got {p[0]:g}"

@@ -33,6 +33,9 @@ KIND_KEYS: dict[str, type[BaseModel]] = {"face": FaceRig, "au": ActionUnit, "exp
 #: The kinds whose names a kind's files refer to (an AU's muscles are checked only when faces are loaded).
 REFERS_TO = {"face": (), "au": (), "expression": ("au", "expression"), "timeline": ("expression", "au")}
 #: A block-style data file's identifying key is a top-level key, at the start of a line.
+#: Fields whose rows of points are read by numpy (:mod:`facs_engine.point_blocks`): a refined face's
+#: 10^5 points load in a fraction of a second instead of seconds.
+ARRAY_FIELDS = (("lattice", "rows"),)
 _TOP_LEVEL_KIND = re.compile(r"^(face|au|expression|timeline)[ \t]*:", re.MULTILINE)
 DEFAULT_FACE = "default"
 
@@ -137,7 +140,7 @@ class Library:
             found = set(_TOP_LEVEL_KIND.findall(text))
             if len(found) == 1 and not found <= self.only:
                 return  # a file of a kind not asked for; anything unclear is parsed and checked below
-        doc = parse_document(text, path)
+        doc = parse_document(text, path, arrays=ARRAY_FIELDS)
         self.files.append(path)
         tree = doc.data
         if not isinstance(tree, dict):

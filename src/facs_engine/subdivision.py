@@ -430,7 +430,8 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         if jaw is not None:
             d["jaw"] = jaw
         with _gc_paused():
-            d["lattice"] = {"crown": list(lat.crown), "rows": half.tolist(), "creases": creases, **uv_params}
+            # The array itself: the rows validator checks it with numpy (see models.face.PointRows).
+            d["lattice"] = {"crown": list(lat.crown), "rows": half, "creases": creases, **uv_params}
             new = FaceRig.model_validate(d)
     else:
         from .models.common import Block

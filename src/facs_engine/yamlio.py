@@ -9,8 +9,9 @@ import stat
 import types
 import typing
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from pathlib import Path
-from typing import Annotated, Any, Iterable
+from typing import TYPE_CHECKING, Annotated, Any, Iterable
 
 from pydantic import BaseModel, ValidationError
 from ruamel.yaml import YAML
@@ -19,6 +20,9 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
 from .errors import DataError, Problem
 from .limits import how_to_raise, limits
+
+if TYPE_CHECKING:
+    from .point_blocks import PointBlock
 
 # Tags that pydantic puts into error locations for discriminated unions; they are not keys of the data.
 _UNION_TAGS = {"goto", "hold", "apex", "name", "aus", "eye", "teeth", "function-after", "tagged-union"}
@@ -35,6 +39,10 @@ class Document:
     data: Any
     text: str = ""
     _tree: Any = None
+    #: field path -> the numeric block read by numpy there (``parse_document(arrays=...)``); the
+    #: round-trip tree is then built from ``_tree_text``, the text with those blocks cut out.
+    blocks: dict[tuple, "PointBlock"] = dataclass_field(default_factory=dict)
+    _tree_text: str | None = None
 
     @property
     def tree(self) -> Any:
@@ -42,7 +50,7 @@ class Document:
         took (the two disagree on a few corner cases, e.g. tabs inside keys): positions are then 1:1."""
         if self._tree is None:
             try:
-                self._tree = YAML(typ="rt").load(self.text)
+                self._tree = YAML(typ="rt").load(self.text if self._tree_text is None else self._tree_text)
             except (YAMLError, RecursionError, ValueError, TypeError):
                 self._tree = CommentedMap()
         return self._tree
@@ -61,6 +69,11 @@ class Document:
         for k, part in enumerate(loc):
             if part == "[key]":
                 continue
+            block = self.blocks.get(tuple(parts)) if self.blocks and not pending else None
+            if block is not None:  # inside a numeric block: positions from its lines
+                rest = [p for p in loc[k:] if p != "[key]"]
+                line, col, _ = block.locate(tuple(rest))
+                return line, col, ".".join(parts + [str(p) for p in rest])
             is_key = (k + 1 < len(loc) and loc[k + 1] == "[key]") or (at_key and k == len(loc) - 1)
             if isinstance(node, CommentedMap) and part in node:
                 pos = node.lc.key(part) if is_key or not _has_value_pos(node, part) else node.lc.value(part)
@@ -80,6 +93,8 @@ class Document:
                 continue
             pending.append(str(part))
             node = None
+        if self.blocks and not pending and tuple(parts) in self.blocks:
+            line, col, _ = self.blocks[tuple(parts)].locate(())
         return line, col, ".".join(parts + pending)
 
     def problem(self, loc: Iterable[Any], message: str, at_key: bool = False) -> Problem:
@@ -149,12 +164,20 @@ def _file_kind(mode: int) -> str:
     return "not a regular file"
 
 
-def parse_document(text: str, path: str | Path = "<string>") -> Document:
+def parse_document(text: str, path: str | Path = "<string>", arrays: Iterable[tuple[str, ...]] = ()) -> Document:
     """Parse YAML text (``path`` only names it in errors). Raises a located DataError for bad YAML,
     text over the size limit, nesting deeper than the ``depth`` limit, keys that are not scalars, and
-    binary values."""
+    binary values.
+
+    ``arrays``: field paths (e.g. ``("lattice", "rows")``) whose rows of points, written one row per
+    line, may come back as a read-only (n, m, 3) float64 array (:mod:`facs_engine.point_blocks`)
+    instead of lists; the values are the ones YAML reads, and problems are located as before."""
     if len(text) > limits().file_bytes:
         raise DataError.single(path, f"text is over the size limit {how_to_raise('file_mb', _mb_needed(len(text)))}")
+    if arrays:
+        doc = _parse_with_blocks(text, Path(path), {tuple(a) for a in arrays})
+        if doc is not None:
+            return doc
     try:
         data = _fast_yaml().load(text)
     except RecursionError:
@@ -185,6 +208,57 @@ def parse_document(text: str, path: str | Path = "<string>") -> Document:
     _check_structure(doc, tree)
     doc.data = plain(tree)
     return doc
+
+
+def _parse_with_blocks(text: str, path: Path, arrays: set[tuple[str, ...]]) -> Document | None:
+    """The document with its numeric blocks at ``arrays`` read by numpy, or None where there are none
+    or anything is unusual (a block elsewhere, in a string, too deep): the caller then parses it all."""
+    from .point_blocks import cut_point_blocks  # numpy: only where a caller asks for arrays
+
+    stub, found = cut_point_blocks(text, {a[-1] for a in arrays})
+    if not found:
+        return None
+    try:
+        data = _fast_yaml().load(stub)
+    except (YAMLError, ValueError, TypeError, RecursionError):
+        return None  # the full parse reports it
+    placed = _put_blocks(data, found, arrays)
+    if placed is None:
+        return None
+    doc = Document(path, data, text, blocks=placed, _tree_text=stub)
+    _check_structure(doc)
+    return doc
+
+
+def _put_blocks(data: Any, found: dict[str, "PointBlock"], arrays: set[tuple[str, ...]]) -> dict[tuple, "PointBlock"] | None:
+    """Replace each placeholder in ``data`` by its block's array; field path -> block, or None unless
+    every placeholder stands alone at one of ``arrays`` (a deep enough one for the depth limit)."""
+    from .point_blocks import PLACEHOLDER
+
+    placed: dict[tuple, PointBlock] = {}
+    stack: list[tuple[Any, tuple]] = [(data, ())]
+    while stack:
+        node, loc = stack.pop()
+        items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+        for k, v in items:
+            if isinstance(v, (dict, list)):
+                stack.append((v, loc + (k,)))
+            elif isinstance(v, str) and PLACEHOLDER in v:
+                block = found.get(v)
+                where = loc + (k,)
+                if block is None or where not in arrays or where in placed or len(where) + 2 >= limits().depth:
+                    return None
+                placed[where] = block
+        if isinstance(node, dict) and any(isinstance(k, str) and PLACEHOLDER in k for k in node):
+            return None
+    if len(placed) != len(found):
+        return None
+    for where, block in placed.items():
+        parent = data
+        for part in where[:-1]:
+            parent = parent[part]
+        parent[where[-1]] = block.array
+    return placed
 
 
 _SCALARS = (str, int, float, bool, type(None))
@@ -307,6 +381,11 @@ def _huge_numbers(data: Any) -> Iterable[tuple[tuple, float]]:
             stack.extend((v, loc + (i,)) for i, v in enumerate(node))
         elif isinstance(node, (int, float)) and not isinstance(node, bool) and abs(node) > MAX_MAGNITUDE and abs(node) != float("inf"):
             yield loc, float(node)
+        elif hasattr(node, "__array_interface__"):  # a numeric block (parse_document's arrays)
+            import numpy as np
+
+            big = np.argwhere((np.abs(node) > MAX_MAGNITUDE) & np.isfinite(node))
+            yield from ((loc + tuple(int(i) for i in at), float(node[tuple(at)])) for at in big)
 
 
 def booleans_for_numbers(annotation: Any, value: Any, loc: tuple) -> Iterable[tuple[tuple, bool]]:

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, StringConstraints, field_validator, model_validator
+from pydantic import Field, StringConstraints, WrapValidator, field_validator, model_validator
 
 from .appearance import Appearance
 from .common import SCHEMA_VERSION, Block, Strict, Unit, Vec3
@@ -15,6 +16,31 @@ from .common import SCHEMA_VERSION, Block, Strict, Unit, Vec3
 PartName = Annotated[str, StringConstraints(pattern=r"^[a-z][a-z0-9_]*$")]
 #: A muscle's name (in a face file, and in the AU files that drive it).
 MuscleName = PartName
+
+
+def _rows_from_array(value: Any, handler: Any) -> Any:
+    """An (n, m, 3) array of finite numbers (a face file's rows read by numpy, or an API caller's)
+    becomes the rows without pydantic's per-point checks, which cost seconds at 10^5 points. Anything
+    else, lists included, is validated point by point, so its errors name the point."""
+    if hasattr(value, "__array_interface__"):
+        import numpy as np
+
+        a = np.asarray(value)
+        if a.ndim == 3 and a.shape[0] >= 2 and a.shape[2] == 3 and a.dtype.kind in "fiu" and np.isfinite(a).all():
+            rows = a.astype(np.float64, copy=False).tolist()
+            was = gc.isenabled()
+            gc.disable()  # 10^5 new tuples would set the cyclic collector off again and again
+            try:
+                return [list(map(tuple, row)) for row in rows]
+            finally:
+                if was:
+                    gc.enable()
+        value = a.tolist()
+    return handler(value)
+
+
+#: Layers of points; also takes an (n, m, 3) array (see :func:`_rows_from_array`).
+PointRows = Annotated[list[list[Vec3]], WrapValidator(_rows_from_array)]
 
 
 class Lattice(Strict):
@@ -29,7 +55,7 @@ class Lattice(Strict):
     """
 
     crown: Vec3 = Field(description="the pole at the top of the head; every point of row 0 joins it")
-    rows: list[list[Vec3]] = Field(min_length=2, description="layers from the crown down, m points each")
+    rows: PointRows = Field(min_length=2, description="layers from the crown down, m points each")
     creases: list[int] = Field(default_factory=list, description="rows that are creases (upper-lid edge)")
     row_params: list[float] | None = Field(
         None,
