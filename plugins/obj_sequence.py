@@ -12,13 +12,16 @@ Output folder layout (``--out DIR``)::
 The file formats are free functions in :mod:`facs_engine.formats` (``obj``, ``pc2``, ``mdd``); names,
 stale frames and temp files are :class:`facs_engine.frame_files.FrameFiles`' business. This module
 only orchestrates: what never changes between frames (face block, texture coordinates, MTL) is built
-once in ``start``; a frame formats its positions (on a thread pool) while this thread computes normals.
+once in ``start``; a frame formats only the position and normal lines that changed since the frame
+before (:class:`facs_engine.formats.row_text.RowText`), and its file is written by a background
+thread (:class:`facs_engine.write_behind.WriteBehind`) while the next frame is posed and formatted.
 
 Outputs never lie: before anything else is written, ``start`` replaces an earlier ``manifest.json`` by
 one saying ``complete: false`` and removes temp files that killed runs left; every file is written
-atomically (temporary file + rename); a cache is assembled under a temporary name and renamed at a
-successful finish, and only then is the manifest marked complete. A kill -9 at any moment leaves
-whole files and a manifest that tells the truth.
+atomically (temporary file + rename); a frame is listed in the manifest only once its file is whole on
+disk, and the first failed write stops the ones after it; a cache is assembled under a temporary name
+and renamed at a successful finish, and only then is the manifest marked complete. A kill -9 at any
+moment leaves whole files and a manifest that tells the truth.
 """
 
 from __future__ import annotations
@@ -38,21 +41,14 @@ from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
 from facs_engine.face_mesh import FaceMesh
 from facs_engine.formats import mdd, pc2
-from facs_engine.formats.obj import (
-    FaceRun,
-    check_finite,
-    face_block,
-    format_row_blocks,
-    format_rows_parallel,
-    gather,
-    mtl_text,
-    obj_name,
-)
+from facs_engine.formats.obj import FaceRun, check_finite, face_block, format_row_blocks, mtl_text, obj_name
+from facs_engine.formats.row_text import RowText
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.frame_files import FrameFiles
 from facs_engine.hookspecs import hookimpl
 from facs_engine.normals import VertexNormals
 from facs_engine.uv import skin_uv
+from facs_engine.write_behind import WriteBehind
 
 from .materials import MATERIALS, OTHER_MATERIAL  # MTL: Kd, Ks, Ns
 
@@ -88,7 +84,9 @@ class ObjOptions(BaseModel):
         description="file name prefix of the frames (letters, digits, '_', '-', '.')",
     )
     fsync: bool = Field(False, description="fsync every file (durable against power loss, slower)")
-    threads: int = Field(0, ge=0, le=64, description="formatting threads; 0 = one per CPU (at most 4), 1 = no threads")
+    threads: int = Field(
+        0, ge=0, le=64, description="threads: 0 = one per CPU (at most 4), 1 = none (frames formatted and written in turn)"
+    )
 
 
 class _CacheBody:
@@ -138,6 +136,7 @@ class ObjSequence(Backend):
         super().__init__(options, out)
         self._started = False
         self._pool: ThreadPoolExecutor | None = None
+        self._writer: WriteBehind | None = None
         self._written: list[dict[str, Any]] = []
         self._caches: list[_CacheBody] = []
 
@@ -173,6 +172,10 @@ class ObjSequence(Backend):
         threads = o.threads or min(4, os.cpu_count() or 1)
         self._threads = threads
         self._pool = ThreadPoolExecutor(threads, thread_name_prefix="obj-format") if threads > 1 else None
+        # Frame k is written while frame k+1 is computed; two waiting frames are enough to keep the disk busy.
+        self._writer = WriteBehind(depth=2, fsync=o.fsync) if threads > 1 else None
+        self._v_lines = RowText(b"v", o.precision, self._pool, threads)
+        self._vn_lines = RowText(b"vn", o.precision, self._pool, threads)
         try:
             material_of = _material_names(mesh)
             self._write_mtl(mesh, sorted(set(material_of.values())))
@@ -206,30 +209,28 @@ class ObjSequence(Backend):
         if v.shape != (self._n_vertices, 3):
             raise FacsError(f"frame {frame.index}: vertices have shape {v.shape}, the mesh needs ({self._n_vertices}, 3)")
         check_finite(v, f"frame {frame.index}: vertices")
-        p = self.options.precision
         pos = v if self._scale == 1.0 else v.astype(np.float64) * self._scale
-        # Positions are formatted on the pool while this thread computes the normals; every result is
-        # in hand before the file is opened.
-        v_parts = format_rows_parallel(b"v", pos, p, self._pool, self._threads)
-        n_parts: list = []
+        chunks: list[Any] = [self._header(frame), self._mtllib, self._v_lines(pos)]
         if self._normals is not None:
             nrm = self._normals(v)
             check_finite(nrm, f"frame {frame.index}: normals")
-            n_parts = format_rows_parallel(b"vn", nrm, p, self._pool, self._threads)
-        chunks: list[Any] = [self._header(frame), self._mtllib, *gather(v_parts), *gather(n_parts), self._vt, self._face_block]
+            chunks.append(self._vn_lines(nrm))
+        chunks += [self._vt, self._face_block]
         file = self.files.name(frame.index)
-        write_atomic(self.out / file, chunks, fsync=self.options.fsync)
+        entry = {
+            "index": int(frame.index),
+            "time": float(frame.time),
+            "file": file,
+            "intensities": {str(k): float(val) for k, val in frame.intensities.items()},
+            "clamped": [str(c) for c in frame.clamped],
+        }
         for cache in self._caches:
             cache.add(pos)
-        self._written.append(
-            {
-                "index": int(frame.index),
-                "time": float(frame.time),
-                "file": file,
-                "intensities": {str(k): float(val) for k, val in frame.intensities.items()},
-                "clamped": [str(c) for c in frame.clamped],
-            }
-        )
+        if self._writer is None:
+            write_atomic(self.out / file, chunks, fsync=self.options.fsync)
+            self._written.append(entry)
+        else:  # listed once the file is whole on disk
+            self._writer.submit(self.out / file, chunks, lambda: self._written.append(entry))
 
     def finish(self, error: BaseException | None) -> None:
         if not self._started:
@@ -249,7 +250,17 @@ class ObjSequence(Backend):
 
     # -- helpers -----------------------------------------------------------------------------------
     def _close(self, ok: bool) -> dict[str, str]:
-        """Stop the pool; commit the caches (``ok``) or discard them. Returns object -> cache file written."""
+        """Wait for the frame writes (raising the first failure when ``ok``), stop the threads; commit the
+        caches (``ok``) or discard them. Returns object -> cache file written."""
+        writer, self._writer = self._writer, None
+        failure: BaseException | None = None
+        if writer is not None:
+            try:
+                writer.drain(raise_errors=ok)
+            except BaseException as exc:  # noqa: BLE001 - raised below, once the caches are discarded
+                failure, ok = exc, False
+            finally:
+                writer.close()
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
@@ -266,6 +277,8 @@ class ObjSequence(Backend):
             for cache in caches:
                 if not cache.file.closed:
                     cache.discard()
+        if failure is not None:
+            raise failure
         return written
 
     def _remove_stale_caches(self, written: dict[str, str]) -> None:

@@ -189,6 +189,24 @@ def test_threads_give_identical_files(tmp_path, mesh, monkeypatch):
         assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "three" / name).read_bytes()
 
 
+def test_frames_that_change_a_little_give_the_files_of_formatting_everything(tmp_path, mesh):
+    # Most rows keep their values from frame to frame (as on a face): their lines are reused.
+    frames = make_frames(mesh, 1)
+    rng = np.random.default_rng(5)
+    for i in range(1, 5):
+        v = frames[-1].vertices.copy()
+        v[rng.integers(0, len(v), 7)] += np.float32(0.01 * i)
+        frames.append(Frame(i, i / 24.0, v, {}, frames[0].coefficients))
+    run(tmp_path / "reused", mesh, frames)
+    for i, fr in enumerate(frames):
+        obj = parse_obj(tmp_path / "reused" / f"frame_{i:04d}.obj")
+        np.testing.assert_array_equal(np.array(obj["v"]), np.round(fr.vertices.astype(np.float64), 5))
+    run(tmp_path / "sync", mesh, frames, threads=1)
+    for i in range(len(frames)):
+        name = f"frame_{i:04d}.obj"
+        assert (tmp_path / "reused" / name).read_bytes() == (tmp_path / "sync" / name).read_bytes()
+
+
 def test_mtl(tmp_path, mesh):
     run(tmp_path, mesh, make_frames(mesh, 1))
     text = (tmp_path / "tiny.mtl").read_text()
@@ -309,6 +327,7 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
     frames = make_frames(mesh, 3)
     run(tmp_path, mesh, frames)  # an earlier, complete run
     before = (tmp_path / "frame_0001.obj").read_bytes()
+    before2 = (tmp_path / "frame_0002.obj").read_bytes()
 
     real = atomic._write_chunks
     calls = {"n": 0}
@@ -329,6 +348,7 @@ def test_failed_write_leaves_no_truncated_file(tmp_path, mesh, monkeypatch):
 
     assert not [p for p in tmp_path.iterdir() if atomic.is_temp_name(p.name)]
     assert (tmp_path / "frame_0001.obj").read_bytes() == before  # the old file, untouched
+    assert (tmp_path / "frame_0002.obj").read_bytes() == before2  # nothing written after the failure
     new0 = parse_obj(tmp_path / "frame_0000.obj")
     np.testing.assert_array_equal(np.array(new0["v"]), np.round(frames2[0].vertices.astype(np.float64), 5))
     m = json.loads((tmp_path / "manifest.json").read_text())

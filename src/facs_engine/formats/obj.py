@@ -104,12 +104,34 @@ def format_rows(prefix: bytes, values: np.ndarray, precision: int) -> np.ndarray
     Returns a 1-D uint8 array of ASCII. Negative zero is written unsigned; the caller checks finiteness
     (:func:`check_finite`). Raises FacsError if a value is too large to be written exactly.
     """
+    laid = _row_grid(prefix, values, precision)
+    return np.zeros(0, dtype=np.uint8) if laid is None else laid[0][laid[1]]
+
+
+def format_lines(prefix: bytes, values: np.ndarray, precision: int, block_rows: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`format_rows` in cache-sized blocks, joined, with where each line starts: (ASCII, (N+1,) offsets)."""
+    block_rows = block_rows or BLOCK_ROWS
+    parts = []
+    for a in range(0, len(values), block_rows):
+        laid = _row_grid(prefix, values[a : a + block_rows], precision)
+        if laid is not None:
+            grid, keep = laid
+            offsets = np.zeros(len(grid) + 1, dtype=np.int64)
+            np.cumsum(np.count_nonzero(keep, axis=1), out=offsets[1:])
+            parts.append((grid[keep], offsets))
+    if not parts:
+        return np.zeros(0, dtype=np.uint8), np.zeros(1, dtype=np.int64)
+    return parts[0] if len(parts) == 1 else join_lines(parts)
+
+
+def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """The fixed-width byte grid of :func:`format_rows`' lines and its keep-mask (None for no rows)."""
     x = np.asarray(values, dtype=np.float64)
     if x.ndim != 2:
         raise ValueError(f"expected a 2-D array, got shape {x.shape}")
     rows, k = x.shape
     if rows == 0:
-        return np.zeros(0, dtype=np.uint8)
+        return None
     p = int(precision)
     scaled = np.rint(x * float(10**p))
     peak = float(np.abs(scaled).max())
@@ -143,7 +165,7 @@ def format_rows(prefix: bytes, values: np.ndarray, precision: int) -> np.ndarray
             grid[:, b + 3 + dint + j] = col[:, dint + j]
         for j in range(dint - 1):  # leading zeros of the integer part (its last digit always shows)
             np.greater_equal(n[:, c], _POW10[p + dint - 1 - j], out=keep[:, b + 2 + j])
-    return grid[keep]
+    return grid, keep
 
 
 def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: bytes = b"//") -> tuple[np.ndarray, np.ndarray]:
