@@ -211,3 +211,12 @@ def test_the_lattice_takes_an_array_and_names_a_bad_point():
     assert info.value.errors()[0]["loc"] == ("rows", 2, 3, 1)
     with pytest.raises(Exception, match="at least 2"):
         Lattice(crown=(0.0, 11.0, 0.0), rows=rows[:1])
+
+
+def test_rows_inside_a_flow_mapping_are_yamls_to_refuse():
+    text = "schema_version: 1\nface: t\nlattice: {crown: [0.0, 11.0, 0.0],\n  rows:\n  - [[0.0, 1.0, 2.0]]\n  - [[0.0, 1.0, 2.0]]\n}\n"
+    with pytest.raises(DataError) as plain:
+        parse_document(text, "f.yaml")
+    with pytest.raises(DataError) as fast:
+        parse_document(text, "f.yaml", arrays=ARRAY_FIELDS)
+    assert str(fast.value) == str(plain.value)

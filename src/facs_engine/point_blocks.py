@@ -85,7 +85,7 @@ def cut_point_blocks(text: str, keys: frozenset[str] | set[str]) -> tuple[str, d
     k = 0
     while k < len(lines):
         head = key_line.fullmatch(lines[k])
-        if head is None:
+        if head is None or _in_flow(lines[:k]):
             k += 1
             continue
         block, end = _read_block(lines, k, len(head.group(1)), head.group(2))
@@ -101,6 +101,22 @@ def cut_point_blocks(text: str, keys: frozenset[str] | set[str]) -> tuple[str, d
             lines[r] = ""
         k = end
     return ("\n".join(lines), blocks) if blocks else (text, {})
+
+
+_QUOTED = re.compile(r'"(?:[^"\\]|\\.)*"|\'(?:[^\']|\'\')*\'')
+_COMMENT = re.compile(r"(?:^|\s)#.*")
+
+
+def _in_flow(before: list[str]) -> bool:
+    """Whether brackets opened on the lines before are still open (a key inside ``{...}`` or ``[...]``,
+    where YAML allows no block sequence: such a file is YAML's to refuse). Quoted text and comments
+    are skipped; brackets inside block scalars may make this say True, which only costs speed."""
+    depth = 0
+    for line in before:
+        if "[" in line or "{" in line or "]" in line or "}" in line:
+            bare = _COMMENT.sub("", _QUOTED.sub("", line))
+            depth += bare.count("[") + bare.count("{") - bare.count("]") - bare.count("}")
+    return depth != 0
 
 
 def _read_block(lines: list[str], k: int, indent: int, key: str) -> tuple[PointBlock | None, int]:
