@@ -39,7 +39,6 @@ from pydantic import Field
 from facs_engine.backend import Backend
 from facs_engine.errors import FacsError
 from facs_engine.frame import Frame, SequenceInfo
-from facs_engine.hookspecs import hookimpl
 
 from facs_engine.atomic import is_temp_name, temp_name, write_atomic
 from facs_engine.frame_files import FrameFiles
@@ -305,7 +304,9 @@ class Headless(Backend):
         self._write_manifest(complete=True, error=None)
 
     def _write_manifest(self, complete: bool, error: str | None) -> None:
-        info, o = self._info, self.options
+        info, o = getattr(self, "_info", None), self.options
+        if info is None:  # start failed before it touched the folder: nothing to vouch for
+            return
         manifest = {
             "format": "facs-engine headless", "version": 1, "name": info.name, "face": info.face,
             "fps": float(info.fps), "width": o.width, "height": o.height, "frame_count": len(self._written),
@@ -324,11 +325,6 @@ class Headless(Backend):
                 continue
             if self._frame_re.fullmatch(path.name) or (is_temp_name(path.name) and self.options.prefix in path.name):
                 path.unlink(missing_ok=True)
-
-
-@hookimpl
-def register_backends(register):
-    register(Headless)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -45,7 +45,6 @@ from facs_engine.formats.obj import FaceRun, check_finite, face_block, format_ro
 from facs_engine.formats.row_text import RowText
 from facs_engine.frame import Frame, SequenceInfo
 from facs_engine.frame_files import FrameFiles
-from facs_engine.hookspecs import hookimpl
 from facs_engine.normals import VertexNormals
 from facs_engine.uv import skin_uv
 from facs_engine.write_behind import WriteBehind
@@ -387,8 +386,3 @@ def _face_runs(mesh: FaceMesh, material_of: dict[tuple[str, str], str], objects)
     ends = np.r_[starts[1:], t]
     runs = [FaceRun(int(a), int(b), labels[lab[a]][0], labels[lab[a]][0], labels[lab[a]][1]) for a, b in zip(starts, ends)]
     return order, runs
-
-
-@hookimpl
-def register_backends(register):
-    register(ObjSequence)

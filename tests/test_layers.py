@@ -4,6 +4,8 @@
 * The data and compile layers (models, actuators, library, rig, plugins, targets, the ``subdivide``
   command) never reach the facade (``api``) or the command line (``cli``), directly or through
   other core modules: the facade sits on top of them, not beside them.
+* Start-up (run in fresh interpreters): the CLI parser, with every entry-point module imported,
+  imports no numpy, scipy, pydantic, ruamel or GL; ``list aus`` no numpy.
 """
 
 from __future__ import annotations
@@ -148,6 +150,51 @@ def test_the_cli_and_package_import_no_heavy_module_until_a_command_needs_it():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == ""
+
+
+HEAVY = {"numpy", "scipy", "pydantic", "ruamel", "moderngl", "glfw", "imgui_bundle"}
+
+
+def heavy_imports(code: str, heavy: set[str]) -> list[str]:
+    """The packages of ``heavy`` imported by running ``code`` (which must succeed) in a fresh interpreter."""
+    probe = f"{code}\nimport sys\nprint(*sorted({{m.split('.')[0] for m in sys.modules}} & set(sys.argv[1:])))\n"
+    r = subprocess.run([sys.executable, "-c", probe, *sorted(heavy)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout.split()
+
+
+def test_the_entry_point_modules_and_the_whole_parser_import_no_heavy_module():
+    # Every command line imports every entry-point module: they import their back ends in their hooks.
+    code = (
+        "import facs_engine.cli as cli\nfrom facs_engine.plugins import Plugins\n"
+        "plugins = Plugins()\ntext = cli._parser(plugins).format_help()\n"
+        "assert {'obj', 'gltf', 'headless', 'viewer'} <= {n for n, _ in plugins.pm.list_name_plugin()}, plugins.broken\n"
+        "assert not plugins.broken and 'view' in text and 'subdivide' in text, plugins.broken\n"
+    )
+    assert heavy_imports(code, HEAVY) == []
+
+
+def test_list_aus_imports_no_numpy():
+    # It reads AU files only: no face file, so no actuator kind (numpy) is needed to check one.
+    code = (
+        "import contextlib, io\nfrom facs_engine.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()) as out:\n    assert main(['list', 'aus']) == 0\n"
+        "assert 'AU12' in out.getvalue()\n"
+    )
+    assert heavy_imports(code, {"numpy", "scipy"}) == []
+
+
+def test_the_back_ends_register_from_their_light_entry_points():
+    from facs_engine.plugins import Plugins
+    from facs_engine_plugins.gltf_backend import GltfBackend
+    from facs_engine_plugins.headless import Headless
+    from facs_engine_plugins.obj_sequence import ObjSequence
+    from facs_engine_plugins.viewer import ViewerBackend
+
+    found = Plugins().backends()
+    for name, cls in {"obj": ObjSequence, "gltf": GltfBackend, "headless": Headless, "viewer": ViewerBackend}.items():
+        assert found[name].cls is cls
+        assert f"entry point {name} = facs_engine_plugins.hooks.{name} " in found[name].source
 
 
 def test_lazy_attributes_are_the_modules_own_and_unknown_names_fail():
