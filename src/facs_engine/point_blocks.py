@@ -20,8 +20,10 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported when a block is found: `list aus` reads AU files through here
+    import numpy as np
 
 #: A number both YAML 1.2 (ruamel.yaml) and numpy read alike: an int, or a float with a dot or an
 #: exponent (a leading-dot float only with a signed exponent, as ruamel's resolver wants).
@@ -45,7 +47,7 @@ class PointBlock:
     key_line: int
     row_lines: tuple[int, ...]
     rows_text: tuple[str, ...]
-    array: np.ndarray
+    array: "np.ndarray"
 
     def locate(self, rest: tuple) -> tuple[int, int, int]:
         """1-based (line, col) of ``rest`` = (row, point, coordinate) or a prefix of it inside the
@@ -151,6 +153,8 @@ def _read_block(lines: list[str], k: int, indent: int, key: str) -> tuple[PointB
     if len(counts) != 1:
         return None, k  # rows of different lengths: YAML and the checks report them
     m_points = counts.pop()
+    import numpy as np
+
     body = " ".join(flows)
     if _NEGATIVE_INT_ZERO.search(body):
         return None, k
