@@ -151,6 +151,7 @@ class Headless(Backend):
 
     def start(self, info: SequenceInfo) -> None:
         from .gl.scene import SceneRenderer
+        from .gl.skin_maps import SkinMaps
 
         o = self.options
         if not (o.png or o.mp4):
@@ -163,7 +164,8 @@ class Headless(Backend):
         # From here on ``finish`` releases whatever was made, also when a later step fails.
         self._started = True
         # GL first: without a context nothing is written, not even the folder.
-        self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
+        maps = SkinMaps.from_rig(info.rig) if o.appearance and info.rig is not None else None
+        self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl, maps=maps)
         self.out.mkdir(parents=True, exist_ok=True)
         if o.png:
             self._pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="facs-png")
@@ -176,6 +178,7 @@ class Headless(Backend):
     def frame(self, frame: Frame) -> None:
         r = self.renderer
         r.set_vertices(frame.vertices)
+        r.set_intensities(frame.intensities)
         r.render()
         image = r.read()
         if self._mp4 is not None:

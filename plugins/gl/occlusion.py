@@ -15,7 +15,8 @@ from . import shaders
 from .camera import look_at
 
 #: Least occlusion factor per part group: the bake sees the mouth and lids closed, so the teeth and
-#: eyeballs would stay black once they open; the skin's cavities keep their full darkening.
+#: eyeballs would stay black once they open; the skin's cavities keep their full darkening. (A
+#: lighting preset's ``occlusion_floor`` replaces these; they are the ``studio`` preset's.)
 OCCLUSION_FLOOR = {"teeth": 0.7, "eyes": 0.55}
 
 
@@ -119,11 +120,13 @@ def ring_mean(triangles: np.ndarray, values: np.ndarray) -> np.ndarray:
     return np.divide(A @ values, deg, out=values.copy(), where=deg > 0)
 
 
-def with_floors(ao: np.ndarray, parts) -> np.ndarray:
-    """``ao`` with each part's :data:`OCCLUSION_FLOOR` applied (a new array; ``parts``: FaceMesh.parts)."""
+def with_floors(ao: np.ndarray, parts, floors: dict[str, float] | None = None) -> np.ndarray:
+    """``ao`` with each part group's floor applied (a new array; ``parts``: FaceMesh.parts;
+    ``floors``: group -> least factor, default :data:`OCCLUSION_FLOOR`)."""
+    floors = OCCLUSION_FLOOR if floors is None else floors
     out = np.array(ao, dtype=np.float32)
     for part in parts:
-        floor = OCCLUSION_FLOOR.get(part.group, 0.0)
+        floor = floors.get(part.group, 0.0)
         a, b = part.vertices
         out[a:b] = floor + (1.0 - floor) * out[a:b]
     return out

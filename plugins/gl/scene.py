@@ -9,6 +9,11 @@
 * Materials by triangle range (skin, sclera, iris with the mesh's iris colours, pupil, teeth); colours
   are given in sRGB, lit in linear light, and encoded to sRGB once at the end (after the MSAA resolve
   and the supersampling box filter, both done in linear light).
+* Appearance (a face with an ``appearance:`` section, :mod:`.skin_maps`): the skin's albedo is sampled
+  per pixel from the baked colour map at the per-vertex ``skin_uv``, and the frame's active wrinkle
+  regions perturb the normal per pixel and darken the folds (``set_intensities``); eyes and teeth
+  keep their materials. Without maps, the per-part materials (the lips as a material range).
+* Lighting: a preset (:mod:`facs_engine.lighting`: ``default``, ``lab``, ``studio`` or a file) as uniforms.
 * Cavities: the ambient-occlusion bake of :mod:`.occlusion`, per vertex. Back faces are lit two-sided
   but tinted a dark mouth red, so looking into the head through an opening never shows bright skin.
 * Cameras: :mod:`.camera` (the paper's four views and the 2x2 ``four`` layout).
@@ -38,13 +43,16 @@ from . import shaders
 from .camera import Camera, Framing, Viewport
 from .color import linear_tuple, srgb_to_linear
 from .occlusion import ambient_occlusion, with_floors
-from .settings import LIGHTINGS, RenderSettings
+from .settings import RenderSettings
+from .skin_maps import NO_REGIONS, ActiveRegions, SkinMaps, SkinTextures
 
 #: Back faces (the inside of the head, seen through the mouth): a dark oral red, multiplied in.
 BACK_TINT = (0.20, 0.06, 0.05)
 WIRE_COLOR = (0.08, 0.10, 0.16)
 
 _GL_SRGB8_ALPHA8 = 0x8C43
+#: Texture units: 0 is the resolve pass's, the skin maps take the next two.
+_COLOR_UNIT, _WRINKLE_UNIT = 1, 2
 _GL_FRAMEBUFFER_SRGB = 0x8DB9
 
 
@@ -68,17 +76,21 @@ class DrawRange:
     shininess: float
     first: int  # first index (3 * triangle)
     count: int  # indices
+    mapped: bool = False  # albedo from the colour map (the skin of a face with appearance maps)
 
 
-def draw_ranges(mesh: FaceMesh) -> list[DrawRange]:
-    """Triangle ranges by material in triangle order, iris colours per eye; adjacent equal ones merged."""
+def draw_ranges(mesh: FaceMesh, mapped: bool = False) -> list[DrawRange]:
+    """Triangle ranges by material in triangle order, iris colours per eye; adjacent equal ones merged.
+
+    ``mapped``: the skin parts are one range that takes its albedo from the colour map (which carries
+    the lips), with the skin's specular; the skin parts' inner materials are not drawn."""
     T = len(mesh.triangles)
     spans: list[tuple[int, int, str, tuple]] = []
     covered = np.zeros(T, dtype=bool)
     for part in mesh.parts:
         default = {"skin": "skin", "teeth": "teeth", "eyes": "sclera"}.get(part.group, part.group)
         a, b = part.triangles
-        inner = sorted(part.materials, key=lambda m: m[1])
+        inner = sorted(part.materials, key=lambda m: m[1]) if not (mapped and part.group == "skin") else []
         pos = a
         for mat, ma, mb in inner:
             if ma > pos:
@@ -101,17 +113,19 @@ def draw_ranges(mesh: FaceMesh) -> list[DrawRange]:
         if b <= a:
             continue
         lin = tuple(float(x) for x in srgb_to_linear(kd))
-        if out and out[-1].material == name and out[-1].kd == lin and out[-1].first + out[-1].count == 3 * a:
-            last = out[-1]
+        m = mapped and name == "skin"
+        last = out[-1] if out else None
+        if last and last.material == name and last.kd == lin and last.mapped == m and last.first + last.count == 3 * a:
             out[-1] = replace(last, count=last.count + 3 * (b - a))
         else:
-            out.append(DrawRange(name, lin, float(ks), float(sh), 3 * a, 3 * (b - a)))
+            out.append(DrawRange(name, lin, float(ks), float(sh), 3 * a, 3 * (b - a), m))
     return out
 
 
-def _unit(d) -> tuple[float, float, float]:
-    d = np.asarray(d, dtype=np.float64)
-    return tuple(float(x) for x in d / np.linalg.norm(d))  # type: ignore[return-value]
+def _set(prog, name: str, value) -> None:
+    """Set a uniform if the program has it (GLSL drops the ones a program does not use)."""
+    if name in prog:
+        prog[name].value = value
 
 
 class SceneRenderer:
@@ -120,7 +134,9 @@ class SceneRenderer:
     ``set_vertices(v)`` then ``render(camera)`` then ``read()`` -> (H, W, 3) uint8 sRGB, top row first.
     ``settings``: a :class:`RenderSettings` (its fields may also be given as keywords, which win).
     ``context`` is a :class:`.context.GLContext`; without one a headless context of kind ``gl``
-    is created (and released by :meth:`release`).
+    is created (and released by :meth:`release`). ``maps``: the face's :class:`.skin_maps.SkinMaps`
+    (``SkinMaps.from_rig(rig)``; None, or ``settings.appearance`` false: the per-part materials);
+    then ``set_intensities(frame.intensities)`` before ``render`` shows the frame's wrinkles.
     """
 
     #: Vertices per upload block: a block is rewritten when any of its vertices moved.
@@ -134,6 +150,7 @@ class SceneRenderer:
         creases: Iterable[int] = (),
         gl: str = "auto",
         context=None,
+        maps: SkinMaps | None = None,
         **overrides,
     ):
         if settings is None or overrides:
@@ -150,9 +167,12 @@ class SceneRenderer:
         self.settings = s = settings
         self.width, self.height = s.width, s.height
         self.supersample = s.supersample
-        self.background = s.background_rgb
-        key, fill = LIGHTINGS[s.lighting]
-        self.lights = (_unit(key), _unit(fill))
+        self.lighting = s.lighting_preset
+        self.background = s.background_rgb if s.background is not None else tuple(float(c) for c in self.lighting.background)
+        self.shading = s.shading or self.lighting.shading
+        self.maps = maps if s.appearance else None
+        self._textures: SkinTextures | None = None
+        self._active: ActiveRegions = NO_REGIONS
         self.timings = Timings()
         self._own_context = context is None
         self.glc = create_context(gl) if context is None else context
@@ -172,7 +192,7 @@ class SceneRenderer:
         self.normals = VertexNormals(V, mesh.triangles, mesh.skin, tuple(creases))
         rest = np.ascontiguousarray(mesh.rest, dtype=np.float32)
         self.framing = Framing(rest)
-        self.ranges = draw_ranges(mesh)
+        self.ranges = draw_ranges(mesh, mapped=self.maps is not None)
 
         self.glc.make_current()
         self.prog = {"gouraud": shaders.program(ctx, "gouraud"), "phong": shaders.program(ctx, "phong")}
@@ -184,12 +204,17 @@ class SceneRenderer:
         self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
         self.vbo_pos = ctx.buffer(reserve=V * 12, dynamic=True)
         self.vbo_nrm = ctx.buffer(reserve=V * 16, dynamic=True)
-        self.vao = {
-            name: ctx.vertex_array(
-                prog, [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm")], index_buffer=self.ibo, index_element_size=4
-            )
-            for name, prog in self.prog.items()
-        }
+        # Skin (s, t, side) per vertex, static; zeros off the skin and for a face without maps.
+        st = self.maps.attributes if self.maps is not None else np.zeros((V, 3), np.float32)
+        self.vbo_st = ctx.buffer(np.ascontiguousarray(st, dtype=np.float32).tobytes())
+        self.vao = {}
+        for name, prog in self.prog.items():
+            attrs = [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm"), (self.vbo_st, "3f", "in_st")]
+            self.vao[name] = ctx.vertex_array(prog, attrs, index_buffer=self.ibo, index_element_size=4)
+        if self.maps is not None:
+            self._textures = SkinTextures(ctx, self.maps)
+        for prog in self.prog.values():
+            self._set_lighting(prog)
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
         self.vao_final = ctx.vertex_array(self.prog_final, [])
         self.vao_final_encode = ctx.vertex_array(self.prog_final_encode, [])
@@ -199,13 +224,47 @@ class SceneRenderer:
         self._pos = np.zeros((V, 3), dtype=np.float32)
         self._nrm = np.zeros((V, 4), dtype=np.float32)
         self._have = False
-        if s.occlusion > 0:
+        if s.occlusion * self.lighting.occlusion > 0:
             ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
         else:
             ao = np.ones(V, np.float32)
-        self._nrm[:, 3] = with_floors(ao, mesh.parts)
+        self._nrm[:, 3] = with_floors(ao, mesh.parts, self.lighting.occlusion_floor or None)
         self.set_vertices(rest)
         self.timings = Timings()
+
+    def _set_lighting(self, prog) -> None:
+        """The lighting preset's uniforms, once per program (a light it leaves out: zero radiance)."""
+        L = self.lighting
+        off = (0.0, 0.0, 1.0)
+        values = {
+            "KEY_DIR": L.key.unit_direction, "KEY": L.key.radiance,
+            "FILL_DIR": L.fill.unit_direction if L.fill else off, "FILL": L.fill.radiance if L.fill else (0.0,) * 3,
+            "RIM_DIR": L.rim.unit_direction if L.rim else off, "RIM": L.rim.radiance if L.rim else (0.0,) * 3,
+            "SKY": L.sky, "GROUND": L.ground,
+            "u_occlusion": self.settings.occlusion * L.occlusion,
+            "u_back": BACK_TINT, "u_color": _COLOR_UNIT, "u_wrinkles": _WRINKLE_UNIT,
+        }  # fmt: skip
+        for name, value in values.items():
+            _set(prog, name, value)
+
+    # -- appearance --------------------------------------------------------------------------------
+    def set_intensities(self, intensities: dict) -> None:
+        """A frame's AU intensities (``Frame.intensities``, or AURef keys): the wrinkles it shows."""
+        if self.maps is not None:
+            self.set_wrinkle_weights(self.maps.weights(intensities))
+
+    def set_wrinkle_weights(self, weights: np.ndarray) -> None:
+        """(R, 2) [L, R] weight of every wrinkle region (``SkinMaps.weights``); zeros: no wrinkles."""
+        if self.maps is not None:
+            self._active = self.maps.active(weights)
+
+    def _set_wrinkle_uniforms(self, prog) -> None:
+        a = self._active
+        _set(prog, "u_active", a.count)
+        if a.count:
+            for name, arr in (("u_weight_l", a.weight_l), ("u_weight_r", a.weight_r), ("u_skin_rect", a.skin_rect), ("u_atlas_rect", a.atlas_rect)):
+                if name in prog:
+                    prog[name].write(np.ascontiguousarray(arr, dtype=np.float32).tobytes())
 
     # -- targets ----------------------------------------------------------------------------------
     def _make_targets(self) -> None:
@@ -298,7 +357,7 @@ class SceneRenderer:
         s = self.settings
         camera = s.camera if camera is None else camera
         wireframe = s.wireframe if wireframe is None else wireframe
-        shading = shading or s.shading
+        shading = shading or self.shading
         ctx = self.ctx
         self.glc.make_current()
         ss = self.supersample
@@ -312,6 +371,9 @@ class SceneRenderer:
         if shading not in self.prog:
             raise FacsError(f"shading {shading!r}: choose one of {', '.join(self.prog)}")
         prog, vao = self.prog[shading], self.vao[shading]
+        if self._textures is not None:
+            self._textures.use(_COLOR_UNIT, _WRINKLE_UNIT)
+        self._set_wrinkle_uniforms(prog)
         views = self.viewports(camera)
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
@@ -319,14 +381,12 @@ class SceneRenderer:
             proj = cam.projection(w / h).astype("f4")
             prog["u_view"].write(view.T.tobytes())
             prog["u_proj"].write(proj.T.tobytes())
-            prog["u_ortho"].value = bool(cam.ortho)
-            prog["u_back"].value = BACK_TINT
-            prog["u_occlusion"].value = 1.0 if s.occlusion > 0 else 0.0
-            prog["KEY_DIR"].value, prog["FILL_DIR"].value = self.lights
+            _set(prog, "u_ortho", bool(cam.ortho))
             for r in self.ranges:
-                prog["u_kd"].value = r.kd
-                prog["u_ks"].value = r.ks
-                prog["u_shin"].value = r.shininess
+                _set(prog, "u_mapped", r.mapped)
+                _set(prog, "u_kd", r.kd)
+                _set(prog, "u_ks", r.ks * self.lighting.specular)
+                _set(prog, "u_shin", r.shininess)
                 vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
@@ -379,10 +439,15 @@ class SceneRenderer:
         self.timings.frames += 1
         return img
 
-    def image(self, vertices: np.ndarray | None = None, camera: str | Camera | None = None, wireframe: bool | None = None) -> np.ndarray:
-        """Convenience: set vertices (if given), render, read."""
+    def image(
+        self, vertices: np.ndarray | None = None, camera: str | Camera | None = None, wireframe: bool | None = None,
+        intensities: dict | None = None,
+    ) -> np.ndarray:
+        """Convenience: set vertices and the AU intensities' wrinkles (if given), render, read."""
         if vertices is not None:
             self.set_vertices(vertices)
+        if intensities is not None:
+            self.set_intensities(intensities)
         self.render(camera, wireframe=wireframe)
         return self.read()
 
@@ -392,7 +457,10 @@ class SceneRenderer:
         if self.ctx is None:
             return
         self.glc.make_current()
-        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "ibo", "prog_flat", "prog_final", "prog_final_encode")
+        if self._textures is not None:
+            self._textures.release()
+            self._textures = None
+        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "ibo", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
         objs += [getattr(self, n) for n in names if hasattr(self, n)]
         for obj in objs:

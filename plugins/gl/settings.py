@@ -13,17 +13,12 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from facs_engine.errors import FacsError
+from facs_engine.lighting import DEFAULT_LIGHTING, load_lighting
+from facs_engine.models.lighting import Lighting
 
 from .color import parse_color
 
-#: Light rigs, view space (x right, y up, z toward the viewer): key and fill directions toward the light.
-#: "studio" lights from the upper left; "symmetric" from straight above the camera (for symmetry checks).
-LIGHTINGS = {
-    "studio": ((-0.45, 0.55, 0.70), (0.70, 0.05, 0.55)),
-    "symmetric": ((0.0, 0.55, 0.80), (0.0, -0.3, 1.0)),
-}
 SHADINGS = ("gouraud", "phong")
-DEFAULT_BACKGROUND = "#9ea1a6"  # a neutral grey
 
 CameraName = Literal["front", "top", "side", "perspective", "four"]
 
@@ -36,17 +31,27 @@ class RenderSettings(BaseModel):
     width: int = Field(640, ge=1, le=8192, description="image width, pixels")
     height: int = Field(480, ge=1, le=8192, description="image height, pixels")
     camera: CameraName = Field("front", description="the paper's views, or 'four' for all four in a 2x2 layout")
-    shading: Literal["gouraud", "phong"] = Field("gouraud", description="per-vertex (the paper's) or per-pixel lighting")
+    shading: Literal["gouraud", "phong"] | None = Field(
+        None, description="per-vertex (the paper's) or per-pixel lighting; default: the lighting preset's (gouraud)"
+    )
     samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel (0 or 1: none)")
     supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
-    background: str = Field(DEFAULT_BACKGROUND, description="background colour, sRGB: '#rrggbb' or 'r,g,b'")
-    lighting: Literal["studio", "symmetric"] = Field("studio", description="key light from the upper left, or from above the camera")
-    occlusion: float = Field(1.0, ge=0.0, le=1.0, description="strength of the cavity darkening (mouth, nostrils)")
+    background: str | None = Field(
+        None, description="background colour, sRGB: '#rrggbb' or 'r,g,b'; default: the lighting preset's"
+    )
+    lighting: str = Field(
+        DEFAULT_LIGHTING,
+        description="lighting preset (default: symmetric, keeps neutral neutral; lab: flat, for stimuli; studio) or a preset .yaml file",
+    )
+    occlusion: float = Field(1.0, ge=0.0, le=1.0, description="cavity darkening (mouth, nostrils), x the preset's strength")
+    appearance: bool = Field(True, description="the face's colour map and wrinkles (false: the per-part materials)")
     wireframe: bool = Field(False, description="overlay the mesh's edges")
 
     @field_validator("background", mode="before")
     @classmethod
     def _color(cls, v):
+        if v is None:
+            return v
         if not isinstance(v, str):  # a grey level or an (r, g, b): keep the model's type a string
             v = ",".join(str(float(x)) for x in (v if isinstance(v, (list, tuple)) else [v]))
         try:
@@ -55,9 +60,25 @@ class RenderSettings(BaseModel):
             raise ValueError(str(exc)) from None
         return v
 
+    @field_validator("lighting")
+    @classmethod
+    def _lighting(cls, v: str) -> str:
+        try:
+            load_lighting(v)
+        except FacsError as exc:
+            raise ValueError(str(exc)) from None
+        return v
+
+    @property
+    def lighting_preset(self) -> Lighting:
+        """The lighting preset (read from its file each time: a renderer asks once)."""
+        return load_lighting(self.lighting)
+
     @property
     def background_rgb(self) -> tuple[float, float, float]:
-        """The background, sRGB 0..1."""
+        """The background, sRGB 0..1 (the lighting preset's unless set)."""
+        if self.background is None:
+            return tuple(float(c) for c in self.lighting_preset.background)  # type: ignore[return-value]
         return parse_color(self.background)
 
     def render_settings(self) -> "RenderSettings":

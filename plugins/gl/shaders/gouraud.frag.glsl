@@ -1,7 +1,34 @@
 #version 330
-in vec3 v_front;
-in vec3 v_back;
+#include "lighting.glsl"
+#include "appearance.glsl"
+uniform bool u_ortho;
+in vec3 v_front_d;
+in vec3 v_front_s;
+in vec3 v_back_d;
+in vec3 v_back_s;
+in vec3 v_st;
+in vec3 v_pos;
+in vec3 v_nrm;
+in float v_ao;
 out vec4 f_color;
 void main() {
-    f_color = vec4(gl_FrontFacing ? v_front : v_back, 1.0);
+    vec3 albedo = skin_albedo(v_st.xy);
+    vec3 d = v_front_d, s = v_front_s;
+    if (wrinkles_on()) {  // uniform: a neutral frame never enters
+        vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-v_pos);
+        vec3 N = safe_normal(v_nrm, V);
+        vec3 gs, gt;
+        st_gradients(N, v_pos, v_st.xy, gs, gt);
+        vec3 w = wrinkle_detail(v_st.xy, v_st.z);
+        if (w != vec3(0.0)) {  // Gouraud + (shade(n') - shade(n)), lit per pixel
+            vec3 d0, s0, d1, s1;
+            light_terms(N, V, v_ao, d0, s0);
+            light_terms(perturb_normal(N, w.xy, gs, gt), V, v_ao, d1, s1);
+            d += d1 - d0;
+            s += s1 - s0;
+            albedo *= 1.0 - w.z;
+        }
+    }
+    vec3 c = gl_FrontFacing ? albedo * d + s : albedo * v_back_d + v_back_s;
+    f_color = vec4(max(c, 0.0), 1.0);
 }
