@@ -106,7 +106,7 @@ def _view_command(args) -> int:
     v = Viewer.open(
         args.target, library=lib, face=face, fps=args.fps, width=args.width, height=args.height,
         panel=not args.no_panel, camera=args.camera, playing=not args.paused, shading=args.shading,
-        screenshot_dir=args.screenshot_dir,
+        lighting=args.lighting, screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
     try:
         if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)
@@ -139,6 +139,7 @@ def register_commands(subparsers):
     p.add_argument("--height", type=int, default=760)
     p.add_argument("--camera", choices=["front", "top", "side", "perspective", "four"], default="front")
     p.add_argument("--shading", choices=["gouraud", "phong"], default="gouraud")
+    p.add_argument("--lighting", default="default", metavar="PRESET", help="lighting preset (default, lab, studio) or a preset .yaml file")
     p.add_argument("--no-panel", action="store_true", help="hide the AU panel")
     p.add_argument("--paused", action="store_true", help="start paused")
     p.add_argument("--frames", type=int, metavar="N", help="close by itself after N drawn frames (scripting)")

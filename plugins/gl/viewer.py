@@ -76,7 +76,13 @@ class Viewer:
         self.wireframe = self.settings.wireframe
         self.four = self.settings.camera == "four"
         self.view_name = "front" if self.four else self.settings.camera
-        self.shading = self.settings.shading
+        self.shading = self.settings.shading or self.settings.lighting_preset.shading
+        # The face's colour map and wrinkles (baked once per rig), for every renderer the window makes.
+        self.maps = None
+        if rig is not None and self.settings.appearance:
+            from .skin_maps import SkinMaps
+
+            self.maps = SkinMaps.from_rig(rig)
         self.live = False
         self.screenshot_dir = Path(screenshot_dir)
         self._shots = 0
@@ -131,9 +137,12 @@ class Viewer:
         verts = old.vertices.copy() if old is not None else None
         if old is not None:
             old.release()
-        self.renderer = SceneRenderer(self.mesh, self.settings.with_(width=w, height=h), creases=self.creases, context=self.window.glc)
+        self.renderer = SceneRenderer(
+            self.mesh, self.settings.with_(width=w, height=h), creases=self.creases, context=self.window.glc, maps=self.maps
+        )
         if verts is not None:
             self.renderer.set_vertices(verts)
+            self._dirty_pose = True  # the new renderer has no wrinkle weights yet
 
     # -- playback -------------------------------------------------------------------------------------
     @property
@@ -224,12 +233,14 @@ class Viewer:
         if not self._dirty_pose:
             return
         if self.live and self.rig is not None:
-            verts = self.rig.pose(self.live_intensities()).vertices
+            intensities = self.live_intensities()
+            verts = self.rig.pose(intensities).vertices
         else:
             verts, intensities = self.playback.current
             self.sliders.mirror(intensities)  # the sliders follow the frame's AUs while the timeline plays
         self.slider("scrub").value = self.index / max(self.frame_count - 1, 1)
         self.renderer.set_vertices(verts)
+        self.renderer.set_intensities(intensities)
         self._dirty_pose = False
 
     # -- cameras --------------------------------------------------------------------------------------

@@ -63,7 +63,7 @@ def shipped():
 @pytest.fixture(scope="module")
 def default_renderer(shipped):
     lib, rig = shipped
-    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, lighting="symmetric")
+    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, lighting="default")
     yield r
     r.release()
 

@@ -131,12 +131,14 @@ def shipped():
     return lib, load_rig(library=lib)
 
 
-def _headless(rig, vertices, size=(256, 256)) -> np.ndarray:
+def _headless(rig, vertices, size=(256, 256), intensities=None) -> np.ndarray:
     from facs_engine_plugins.gl.scene import SceneRenderer
+    from facs_engine_plugins.gl.skin_maps import SkinMaps
 
-    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases)
+    maps = SkinMaps.from_rig(rig)  # the viewer shows the rig's colour map and wrinkles too
+    r = SceneRenderer(rig.mesh, width=size[0], height=size[1], creases=rig.face.lattice.creases, maps=maps)
     try:
-        return r.image(vertices, "front")
+        return r.image(vertices, "front", intensities=intensities or {})
     finally:
         r.release()
 
@@ -152,7 +154,8 @@ def test_window_screenshot_matches_the_headless_render(driven, shipped):
     out, state = driven
     lib, rig = shipped
     _close(np.load(out / "neutral.npy"), _headless(rig, rig.rest))
-    _close(np.load(out / "happiness.npy"), _headless(rig, rig.pose(lib.expression_aus("happiness")).vertices))
+    happy = lib.expression_aus("happiness")
+    _close(np.load(out / "happiness.npy"), _headless(rig, rig.pose(happy).vertices, intensities=happy))
     assert state["live"] is True
 
 

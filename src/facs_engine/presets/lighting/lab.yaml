@@ -5,9 +5,9 @@ schema_version: 1
 lighting: lab
 description: flat even light from the camera; uniform ambient; no cavity darkening, no specular
 shading: gouraud
-key: {direction: [0.0, 0.0, 1.0], color: [1.0, 1.0, 1.0], intensity: 0.6}
-sky: [0.48, 0.48, 0.48]
-ground: [0.48, 0.48, 0.48]
+key: {direction: [0.0, 0.0, 1.0], color: [1.0, 1.0, 1.0], intensity: 0.45}
+sky: [0.58, 0.58, 0.58]
+ground: [0.58, 0.58, 0.58]
 occlusion: 0.0
 specular: 0.0
 background: [0.5, 0.5, 0.5]
