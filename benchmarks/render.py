@@ -15,6 +15,10 @@ Stages, each in milliseconds per frame and as frames/s of that stage alone:
 * gl: upload of the changed blocks + draw + resolve + sRGB pass + readback (``glFinish``-bounded);
 * encode: PNG (zlib level 2, the back end's default) of the image on one core; with ``--mp4`` also the H.264 pipe.
 
+``--appearance``: instead, the cost of the colour map and the wrinkles (plugins/gl/skin_maps.py):
+renderers without and with the maps on the same frames (the colour map alone; with the smile's
+wrinkles, AU6's and AU12's; and every region at weight 1, the worst case), rounds alternated in one process, gl ms/frame and ratios.
+
 The back end runs encode in worker threads, so its wall rate is bounded by the slowest of
 (deform + normals + gl) and encode / threads, not by their sum.
 """
@@ -99,6 +103,44 @@ def bench(label: str, rig: Rig, states: list, size: tuple[int, int], args) -> di
     return row
 
 
+def appearance_overhead(rig: Rig, states: list, size: tuple[int, int], args, rounds: int = 5) -> None:
+    """gl ms/frame (upload + draw + readback) without maps, with maps (the frames' wrinkles), and with
+    every wrinkle region at weight 1; the three renderers take turns, ``rounds`` times, best round kept."""
+    import numpy as np
+
+    from facs_engine_plugins.gl.skin_maps import SkinMaps
+
+    w, h = size
+    maps = SkinMaps.from_rig(rig)
+    poses = [rig.pose(s).vertices for s in states]
+    kinds = {"plain": None, "colour map": maps, "maps": maps, "all wrinkles": maps}
+    rs = {k: SceneRenderer(rig.mesh, width=w, height=h, samples=args.samples, creases=rig.face.lattice.creases, gl=args.gl,
+                           maps=m, appearance=m is not None) for k, m in kinds.items()}
+    every = np.ones((len(maps.baked.atlas.regions), 2), np.float32)
+    best = {k: float("inf") for k in rs}
+    try:
+        for k, r in rs.items():  # warm up
+            r.image(poses[0], "front")
+        for _ in range(rounds):
+            for k, r in rs.items():
+                t0 = time.perf_counter()
+                for v, s in zip(poses, states):
+                    r.set_vertices(v)
+                    if k == "all wrinkles":
+                        r.set_wrinkle_weights(every)
+                    else:
+                        r.set_intensities(s if k == "maps" else {})
+                    r.render("front")
+                    r.read()
+                best[k] = min(best[k], (time.perf_counter() - t0) / len(poses))
+    finally:
+        for r in rs.values():
+            r.release()
+    base = best["plain"]
+    for k, sec in best.items():
+        print(f"{w}x{h} {k:13s} {sec * 1000:7.2f} ms/frame  x{sec / base:.3f}", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--frames", type=int, default=24)
@@ -108,6 +150,7 @@ def main() -> None:
     ap.add_argument("--levels", type=int, default=2)
     ap.add_argument("--mp4", action="store_true")
     ap.add_argument("--skip-big", action="store_true")
+    ap.add_argument("--appearance", action="store_true", help="measure the colour map's and wrinkles' cost instead")
     args = ap.parse_args()
     lib = load_library()
     rig = load_rig(None, lib)
@@ -115,6 +158,11 @@ def main() -> None:
     smile = list(target.plan)  # each frame's AU intensities
     states = (smile * (args.frames // max(len(smile), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]
+    if args.appearance:
+        print(f"# load {os.getloadavg()[0]:.2f}, MSAA {args.samples}, {args.frames} frames of the smile, best of 5 alternated rounds")
+        for size in sizes:
+            appearance_overhead(rig, states, size, args)
+        return
     meshes = [("default", rig)]
     if not args.skip_big:
         meshes.append((f"refined x{args.levels}", refined_rig(lib, args.levels)))

@@ -28,6 +28,7 @@ moderngl is imported lazily (by :mod:`.context`), so importing this module needs
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 from typing import Iterable
@@ -43,7 +44,7 @@ from . import shaders
 from .camera import Camera, Framing, Viewport
 from .color import linear_tuple, srgb_to_linear
 from .occlusion import ambient_occlusion, with_floors
-from .settings import RenderSettings
+from .settings import SHADINGS, RenderSettings
 from .skin_maps import NO_REGIONS, ActiveRegions, SkinMaps, SkinTextures
 
 #: Back faces (the inside of the head, seen through the mouth): a dark oral red, multiplied in.
@@ -122,6 +123,11 @@ def draw_ranges(mesh: FaceMesh, mapped: bool = False) -> list[DrawRange]:
     return out
 
 
+def _half_height(cam: Camera) -> float:
+    """Half the frame's height at the camera's target, cm."""
+    return cam.half_height if cam.ortho else cam.distance * math.tan(math.radians(cam.fov) / 2)
+
+
 def _set(prog, name: str, value) -> None:
     """Set a uniform if the program has it (GLSL drops the ones a program does not use)."""
     if name in prog:
@@ -193,9 +199,13 @@ class SceneRenderer:
         rest = np.ascontiguousarray(mesh.rest, dtype=np.float32)
         self.framing = Framing(rest)
         self.ranges = draw_ranges(mesh, mapped=self.maps is not None)
+        self.mesh_triangles = np.ascontiguousarray(mesh.triangles, dtype=np.int32)
 
         self.glc.make_current()
-        self.prog = {"gouraud": shaders.program(ctx, "gouraud"), "phong": shaders.program(ctx, "phong")}
+        # The wrinkle shader is a program of its own, drawn only on the triangles the frame's active
+        # regions can change: llvmpipe pays for its code on every fragment, even where it is skipped.
+        self.prog = {name: shaders.program(ctx, name, WRINKLES=0) for name in SHADINGS}
+        self.prog_wrinkled = {name: shaders.program(ctx, name, WRINKLES=1) for name in SHADINGS} if self.maps else {}
         self.prog_flat = shaders.program(ctx, "flat")
         # Offscreen: an sRGB output texture encodes in hardware; a window: encode in the shader.
         self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0)
@@ -207,13 +217,27 @@ class SceneRenderer:
         # Skin (s, t, side) per vertex, static; zeros off the skin and for a face without maps.
         st = self.maps.attributes if self.maps is not None else np.zeros((V, 3), np.float32)
         self.vbo_st = ctx.buffer(np.ascontiguousarray(st, dtype=np.float32).tobytes())
-        self.vao = {}
-        for name, prog in self.prog.items():
-            attrs = [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm"), (self.vbo_st, "3f", "in_st")]
-            self.vao[name] = ctx.vertex_array(prog, attrs, index_buffer=self.ibo, index_element_size=4)
+        attrs = [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm"), (self.vbo_st, "3f", "in_st")]
+
+        def vao(prog, ibo):
+            return ctx.vertex_array(prog, attrs, index_buffer=ibo, index_element_size=4)
+
+        self.vao = {name: vao(prog, self.ibo) for name, prog in self.prog.items()}
+        self.vao_split: dict[str, tuple] = {}
+        self._mapped_tris = np.zeros(0, np.int32)
+        self._split: tuple[int, int] | None = None  # index counts (rest, wrinkled) while regions are active
         if self.maps is not None:
             self._textures = SkinTextures(ctx, self.maps)
-        for prog in self.prog.values():
+            self._mapped_tris = np.concatenate(
+                [np.arange(r.first // 3, (r.first + r.count) // 3) for r in self.ranges if r.mapped] or [np.zeros(0, int)]
+            ).astype(np.int32)
+            size = max(len(self._mapped_tris), 1) * 12
+            self.ibo_rest = ctx.buffer(reserve=size, dynamic=True)
+            self.ibo_wrinkled = ctx.buffer(reserve=size, dynamic=True)
+            self.vao_split = {
+                name: (vao(self.prog[name], self.ibo_rest), vao(self.prog_wrinkled[name], self.ibo_wrinkled)) for name in SHADINGS
+            }
+        for prog in (*self.prog.values(), *self.prog_wrinkled.values()):
             self._set_lighting(prog)
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
         self.vao_final = ctx.vertex_array(self.prog_final, [])
@@ -255,8 +279,25 @@ class SceneRenderer:
 
     def set_wrinkle_weights(self, weights: np.ndarray) -> None:
         """(R, 2) [L, R] weight of every wrinkle region (``SkinMaps.weights``); zeros: no wrinkles."""
-        if self.maps is not None:
-            self._active = self.maps.active(weights)
+        if self.maps is None:
+            return
+        active = self.maps.active(weights)
+        if active.regions != self._active.regions:
+            self._split = None
+            if active.count:  # the mapped triangles, split into those the regions can change and the rest
+                tris = self.mesh_triangles
+                wrinkled = np.intersect1d(self.maps.triangles(active), self._mapped_tris)
+                rest = np.setdiff1d(self._mapped_tris, wrinkled)
+                self.ibo_rest.write(np.ascontiguousarray(tris[rest], dtype=np.int32).tobytes())
+                self.ibo_wrinkled.write(np.ascontiguousarray(tris[wrinkled], dtype=np.int32).tobytes())
+                self._split = (3 * len(rest), 3 * len(wrinkled))
+        self._active = active
+
+    def _set_range(self, prog, r: DrawRange) -> None:
+        _set(prog, "u_mapped", r.mapped)
+        _set(prog, "u_kd", r.kd)
+        _set(prog, "u_ks", r.ks * self.lighting.specular)
+        _set(prog, "u_shin", r.shininess)
 
     def _set_wrinkle_uniforms(self, prog) -> None:
         a = self._active
@@ -371,23 +412,37 @@ class SceneRenderer:
         if shading not in self.prog:
             raise FacsError(f"shading {shading!r}: choose one of {', '.join(self.prog)}")
         prog, vao = self.prog[shading], self.vao[shading]
+        split = self._split
         if self._textures is not None:
             self._textures.use(_COLOR_UNIT, _WRINKLE_UNIT)
-        self._set_wrinkle_uniforms(prog)
+        if split is not None:
+            wprog = self.prog_wrinkled[shading]
+            self._set_wrinkle_uniforms(wprog)
         views = self.viewports(camera)
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
             proj = cam.projection(w / h).astype("f4")
-            prog["u_view"].write(view.T.tobytes())
-            prog["u_proj"].write(proj.T.tobytes())
-            _set(prog, "u_ortho", bool(cam.ortho))
+            lod = self.maps.color_lod(h * ss / (2 * _half_height(cam))) if self.maps is not None else 0.0
+            for p in (prog, wprog) if split is not None else (prog,):
+                p["u_view"].write(view.T.tobytes())
+                p["u_proj"].write(proj.T.tobytes())
+                _set(p, "u_ortho", bool(cam.ortho))
+                _set(p, "u_color_lod", lod)
             for r in self.ranges:
-                _set(prog, "u_mapped", r.mapped)
-                _set(prog, "u_kd", r.kd)
-                _set(prog, "u_ks", r.ks * self.lighting.specular)
-                _set(prog, "u_shin", r.shininess)
+                if r.mapped and split is not None:
+                    continue  # drawn below, split
+                self._set_range(prog, r)
                 vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
+            if split is not None:  # the mapped skin: the triangles no active region touches, then the rest
+                r = next(r for r in self.ranges if r.mapped)
+                rest, wrinkled = self.vao_split[shading]
+                self._set_range(prog, r)
+                if split[0]:
+                    rest.render(ctx.TRIANGLES, vertices=split[0])
+                self._set_range(wprog, r)
+                if split[1]:
+                    wrinkled.render(ctx.TRIANGLES, vertices=split[1])
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
                 self.prog_flat["u_color"].value = linear_tuple(WIRE_COLOR)
@@ -460,8 +515,9 @@ class SceneRenderer:
         if self._textures is not None:
             self._textures.release()
             self._textures = None
-        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "ibo", "prog_flat", "prog_final", "prog_final_encode")
+        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
+        objs += [*getattr(self, "prog_wrinkled", {}).values(), *(v for pair in getattr(self, "vao_split", {}).values() for v in pair)]
         objs += [getattr(self, n) for n in names if hasattr(self, n)]
         for obj in objs:
             obj.release()

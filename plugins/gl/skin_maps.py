@@ -31,6 +31,7 @@ class ActiveRegions:
     """The shader's per-frame wrinkle uniforms: ``count`` regions, arrays padded to MAX_ACTIVE."""
 
     count: int
+    regions: tuple[int, ...]  # their indices in the atlas
     weight_l: np.ndarray  # (MAX_ACTIVE,) float32
     weight_r: np.ndarray  # (MAX_ACTIVE,) float32
     skin_rect: np.ndarray  # (MAX_ACTIVE, 4) float32, s0 t0 s1 t1
@@ -38,7 +39,7 @@ class ActiveRegions:
 
 
 NO_REGIONS = ActiveRegions(
-    0, np.zeros(MAX_ACTIVE, np.float32), np.zeros(MAX_ACTIVE, np.float32),
+    0, (), np.zeros(MAX_ACTIVE, np.float32), np.zeros(MAX_ACTIVE, np.float32),
     np.zeros((MAX_ACTIVE, 4), np.float32), np.zeros((MAX_ACTIVE, 4), np.float32),
 )  # fmt: skip
 
@@ -49,12 +50,21 @@ class SkinMaps:
 
     baked : the colour map and wrinkle atlas; attributes : (V, 3) float32 per mesh vertex
     (s, t, side) for the skin vertices (``skin_uv``, ``skin_side``), zeros for eyes and teeth;
-    driver : AU intensities -> (2R,) channel weights (``region.L``, ``region.R``).
+    driver : AU intensities -> (2R,) channel weights (``region.L``, ``region.R``);
+    region_triangles : per region, the (T_k,) int32 skin triangles whose (s, t) box meets its tile:
+    the only triangles its wrinkles can change (the renderer draws just those with the wrinkle shader);
+    texels_per_cm : the colour map's resolution on the rest skin (median over the skin's triangles).
     """
 
     baked: BakedAppearance
     attributes: np.ndarray
     driver: WrinkleDriver
+    region_triangles: tuple[np.ndarray, ...]
+    texels_per_cm: float
+
+    def color_lod(self, pixels_per_cm: float) -> float:
+        """The colour map's mip level for a view that shows ``pixels_per_cm`` image pixels per cm."""
+        return float(max(0.0, np.log2(self.texels_per_cm / max(pixels_per_cm, 1e-6))))
 
     @classmethod
     def from_rig(cls, rig) -> "SkinMaps | None":
@@ -68,13 +78,23 @@ class SkinMaps:
             uv = skin_uv(mesh)
             attrs[: len(uv), :2] = uv
             attrs[: len(uv), 2] = skin_side(mesh)
-            maps = cls(bake_appearance(rig.face, mesh), attrs, WrinkleDriver.compile(rig.face.appearance, rig.action_units))
+            baked = bake_appearance(rig.face, mesh)
+            driver = WrinkleDriver.compile(rig.face.appearance, rig.action_units)
+            skin = _skin_triangles(mesh)
+            tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas.skin_rect)
+            maps = cls(baked, attrs, driver, tris, _texels_per_cm(mesh, skin, attrs[:, :2], baked.color.shape[:2]))
             _CACHE[rig] = maps
         return maps
 
     def weights(self, intensities: dict) -> np.ndarray:
         """(R, 2) float32 [L, R] weight of every region for a frame's AU intensities."""
         return self.driver.weights(intensities).reshape(-1, 2)
+
+    def triangles(self, active: ActiveRegions) -> np.ndarray:
+        """(T,) int32 sorted skin triangles that the ``active`` regions can change."""
+        if not active.count:
+            return np.zeros(0, np.int32)
+        return np.unique(np.concatenate([self.region_triangles[k] for k in active.regions])).astype(np.int32)
 
     def active(self, weights: np.ndarray) -> ActiveRegions:
         """The shader arrays for (R, 2) region weights: the regions with a non-zero weight on a side
@@ -90,7 +110,40 @@ class SkinMaps:
         sr, ar = np.zeros((MAX_ACTIVE, 4), np.float32), np.zeros((MAX_ACTIVE, 4), np.float32)
         wl[:n], wr[:n] = w[idx, 0], w[idx, 1]
         sr[:n], ar[:n] = atlas.skin_rect[idx], atlas.atlas_rect[idx]
-        return ActiveRegions(n, wl, wr, sr, ar)
+        return ActiveRegions(n, tuple(int(k) for k in idx), wl, wr, sr, ar)
+
+
+def _skin_triangles(mesh) -> np.ndarray:
+    """(T,) bool: the triangles of the skin parts."""
+    skin = np.zeros(len(mesh.triangles), dtype=bool)
+    for part in mesh.parts:
+        if part.group == "skin":
+            skin[part.triangles[0] : part.triangles[1]] = True
+    return skin
+
+
+def _texels_per_cm(mesh, skin: np.ndarray, st: np.ndarray, shape: tuple[int, int]) -> float:
+    """Median over the skin's rest triangles of sqrt(texel area / surface area)."""
+    h, w = shape
+    t = mesh.triangles[skin]
+    p = np.asarray(mesh.rest, dtype=np.float64)[t]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    q = st[t].astype(np.float64) * (w, h)
+    d1, d2 = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+    tex = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    ok = (area > 1e-9) & (tex > 0)
+    return float(np.sqrt(np.median(tex[ok] / area[ok]))) if ok.any() else 1.0
+
+
+def _region_triangles(triangles: np.ndarray, skin: np.ndarray, st: np.ndarray, skin_rect: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Per region, the skin triangles whose (s, t) bounding box meets the region's tile."""
+    corners = st[triangles]
+    lo, hi = corners.min(axis=1), corners.max(axis=1)
+    out = []
+    for s0, t0, s1, t1 in skin_rect:
+        meets = skin & (s1 > s0) & (lo[:, 0] <= s1) & (hi[:, 0] >= s0) & (lo[:, 1] <= t1) & (hi[:, 1] >= t0)
+        out.append(np.flatnonzero(meets).astype(np.int32))
+    return tuple(out)
 
 
 class SkinTextures:
@@ -103,7 +156,7 @@ class SkinTextures:
         self.color = ctx.texture((w, h), 4, color.tobytes(), internal_format=_GL_SRGB8_ALPHA8)
         self.color.repeat_x = self.color.repeat_y = False
         self.color.build_mipmaps()
-        self.color.filter = (ctx.LINEAR_MIPMAP_LINEAR, ctx.LINEAR)
+        self.color.filter = (ctx.LINEAR_MIPMAP_NEAREST, ctx.LINEAR)  # one bilinear fetch at the view's level
         texels = np.ascontiguousarray(maps.baked.atlas.texels, dtype=np.float16)
         ah, aw = texels.shape[:2]
         self.wrinkles = ctx.texture((aw, ah), 4, texels.tobytes(), dtype="f2")

@@ -23,8 +23,12 @@ uniform float u_weight_r[MAX_ACTIVE];
 uniform vec4 u_skin_rect[MAX_ACTIVE];   // s0, t0, s1, t1 in skin texture coordinates
 uniform vec4 u_atlas_rect[MAX_ACTIVE];  // the same tile in atlas coordinates
 
+uniform float u_color_lod;  // the colour map's mip level for this view (texels per pixel, log2)
+
+// An explicit level, not texture(): llvmpipe's per-pixel level of detail costs more than the fetch
+// (x1.3 the frame against x1.08). The renderer picks the level from the view's scale.
 vec3 skin_albedo(vec2 st) {
-    return u_mapped ? texture(u_color, st).rgb : u_kd;  // an sRGB8 texture samples linear
+    return u_mapped ? textureLod(u_color, st, u_color_lod).rgb : u_kd;  // an sRGB8 texture samples linear
 }
 
 bool wrinkles_on() {

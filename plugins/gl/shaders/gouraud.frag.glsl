@@ -14,7 +14,8 @@ out vec4 f_color;
 void main() {
     vec3 albedo = skin_albedo(v_st.xy);
     vec3 d = v_front_d, s = v_front_s;
-    if (wrinkles_on()) {  // uniform: a neutral frame never enters
+#if WRINKLES  // a separate program: llvmpipe pays for this code even where the branch is skipped
+    if (wrinkles_on()) {  // uniform
         vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-v_pos);
         vec3 N = safe_normal(v_nrm, V);
         vec3 gs, gt;
@@ -29,6 +30,7 @@ void main() {
             albedo *= 1.0 - w.z;
         }
     }
+#endif
     vec3 c = gl_FrontFacing ? albedo * d + s : albedo * v_back_d + v_back_s;
     f_color = vec4(max(c, 0.0), 1.0);
 }

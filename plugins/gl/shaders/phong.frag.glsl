@@ -12,6 +12,7 @@ void main() {
     vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-v_pos);
     vec3 N = safe_normal(v_nrm, V);
     vec3 albedo = skin_albedo(v_st.xy);
+#if WRINKLES  // a separate program: llvmpipe pays for this code even where the branch is skipped
     if (wrinkles_on()) {
         vec3 gs, gt;
         st_gradients(N, v_pos, v_st.xy, gs, gt);
@@ -21,6 +22,7 @@ void main() {
             albedo *= 1.0 - w.z;
         }
     }
+#endif
     vec3 d, s;
     light_terms(gl_FrontFacing ? N : -N, V, v_ao, d, s);
     vec3 c = albedo * d + s;
