@@ -25,6 +25,7 @@ from facs_engine.scheduler import Scheduler
 from facs_engine.subdivision import refine_face
 from facs_engine_plugins.gl.camera import VIEWS
 from facs_engine_plugins.gl.scene import SceneRenderer
+from facs_engine_plugins.gl.skin_maps import SkinMaps
 from facs_engine_plugins.png import write_png
 
 #: the region refined in the subdivision figure: nose to chin, midline to the cheek
@@ -39,6 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     lib = load_library()
     rig = load_rig(library=lib)
     creases = rig.face.lattice.creases
+    maps = SkinMaps.from_rig(rig)  # the colour map and wrinkles
     written = []
 
     def save(name, img):
@@ -46,24 +48,24 @@ def main(argv: list[str] | None = None) -> int:
         written.append(out / name)
 
     # The four views of the neutral face, one by one and as the 2x2 layout.
-    r = SceneRenderer(rig.mesh, width=480, height=480, supersample=2, creases=creases)
+    r = SceneRenderer(rig.mesh, width=480, height=480, supersample=2, creases=creases, maps=maps)
     for view in VIEWS:
         save(f"neutral_{view}.png", r.image(rig.rest, view))
     r.release()
-    r = SceneRenderer(rig.mesh, width=800, height=800, supersample=2, creases=creases)
+    r = SceneRenderer(rig.mesh, width=800, height=800, supersample=2, creases=creases, maps=maps)
     save("neutral_four.png", r.image(rig.rest, "four"))
     r.release()
 
     # The smile in five stages: the start state (0 %), then the timeline's frames at 25, 50, 75, 100 %.
-    r = SceneRenderer(rig.mesh, width=360, height=420, supersample=2, creases=creases)
+    r = SceneRenderer(rig.mesh, width=360, height=420, supersample=2, creases=creases, maps=maps)
     if "smile" in lib.timelines:
         t = resolve_target("smile", lib)
-        frames = [f.vertices for f in Scheduler(rig, lib).frames(t.states, t.fps)]
+        frames = [(f.vertices, f.intensities) for f in Scheduler(rig, lib).frames(t.states, t.fps)]
         n = len(frames)
-        stages = [rig.rest] + [frames[max(0, round(p * n) - 1)] for p in (0.25, 0.5, 0.75, 1.0)]
+        stages = [(rig.rest, {})] + [frames[max(0, round(p * n) - 1)] for p in (0.25, 0.5, 0.75, 1.0)]
         imgs = []
-        for letter, verts in zip("abcde", stages):
-            img = r.image(verts, "front")
+        for letter, (verts, intensities) in zip("abcde", stages):
+            img = r.image(verts, "front", intensities=intensities)
             save(f"smile_{letter}.png", img)
             imgs.append(img)
         strip = [imgs[0]]
@@ -78,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     cam = r.camera("front")
     nose = rig.landmark(rig.rest, "subnasale") if "subnasale" in rig.face.landmarks else np.array(cam.target)
     cam = replace(cam, target=(0.0, float(nose[1]) - 1.0, cam.target[2]), half_height=cam.half_height * 0.42)
-    a, b = r.image(rig.rest, cam), r.image(au10, cam)
+    a, b = r.image(rig.rest, cam, intensities={}), r.image(au10, cam, intensities=parse_au_list("AU10"))
     save("au10_neutral.png", a)
     save("au10.png", b)
     save("au10_compare.png", np.hstack([a, gap(a.shape[0]), b]))
@@ -89,7 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     fine = Rig(refine_face(rig.face, REFINED), lib.action_units(), default_plugins().actuator_kinds())
     pair = []
     for rg in (rig, fine):
-        rr = SceneRenderer(rg.mesh, width=420, height=420, supersample=2, creases=rg.face.lattice.creases)
+        rr = SceneRenderer(rg.mesh, width=420, height=420, supersample=2, creases=rg.face.lattice.creases,
+                           maps=SkinMaps.from_rig(rg))
         cam = rr.camera("front")
         cam = replace(cam, target=(0.0, float(nose[1]) - 1.5, cam.target[2]), half_height=cam.half_height * 0.45)
         pair += [rr.image(rg.rest, cam, wireframe=True), rr.image(rg.rest, cam)]

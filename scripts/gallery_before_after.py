@@ -52,7 +52,13 @@ def render_shots(npz: Path) -> None:
     }
     lib = load_library()
     rig = load_rig(library=lib)
-    r = SceneRenderer(rig.mesh, width=W, height=H, samples=4, supersample=2, creases=rig.face.lattice.creases)
+    try:  # the colour map and wrinkles, where the checkout has them
+        from facs_engine_plugins.gl.skin_maps import SkinMaps
+
+        extra = {"maps": SkinMaps.from_rig(rig)}
+    except ImportError:
+        extra = {}
+    r = SceneRenderer(rig.mesh, width=W, height=H, samples=4, supersample=2, creases=rig.face.lattice.creases, **extra)
     imgs = {}
     try:
         for name, aus, cam in SHOTS:
@@ -62,6 +68,10 @@ def render_shots(npz: Path) -> None:
                 v = rig.pose(lib.expression_aus(aus)).vertices
             else:
                 v = rig.pose(aus).vertices
+            if extra:  # this frame's wrinkles
+                from facs_engine.intensity import parse_au_list
+
+                r.set_intensities({} if aus is None else lib.expression_aus(aus) if aus in lib.expressions else parse_au_list(aus))
             imgs[name] = r.image(v, cams[cam])
     finally:
         r.release()

@@ -7,6 +7,7 @@ the headless OpenGL back end's renderer.
     docs/gallery/facs/emotions.png       neutral and the seven basic emotions (EMFACS prototypes)
     docs/gallery/facs/more.png           Duchenne vs social smile, pain, blink, yawn, visemes, contempt_trace
     docs/gallery/facs/AUnn.png           one row per AU: neutral | C | E (AU46 as the wink L46)
+    docs/gallery/facs/wrinkles.png       every AU that names wrinkles: its region close up, neutral | E
 
 Usage: scripts/gallery_facs [OUT_DIR] [--only AU1,AU43,...]   (default docs/gallery/facs)
 """
@@ -18,8 +19,10 @@ from pathlib import Path
 
 from contact_sheet import grid, label, sheet
 from facs_engine.api import load_library, load_rig
+from facs_engine.intensity import parse_au_list
 from facs_engine_plugins.gl.camera import Camera
 from facs_engine_plugins.gl.scene import SceneRenderer
+from facs_engine_plugins.gl.skin_maps import SkinMaps
 from facs_engine_plugins.png import write_png
 
 W, H = 300, 300
@@ -36,6 +39,22 @@ HEAD = [51, 52, 53, 54, 55, 56, 57, 58, 61, 62, 63, 64]
 EMOTIONS = ["happiness", "sadness", "surprise", "fear", "anger", "disgust", "contempt"]
 MORE = ["duchenne_smile", "social_smile", "pain", "blink", "yawn",
         "viseme_a", "viseme_o", "viseme_u", "viseme_m", "viseme_f", "contempt_trace"]
+
+
+#: the wrinkle close-ups: landmark at the centre, yaw (degrees), half height (cm)
+WRINKLE_CAMS = {
+    1: ("glabella", 0.0, 3.6, 3.2), 2: ("mid_brow.L", 20.0, 3.6, 3.2), 4: ("glabella", 0.0, 2.6, 0.0),
+    6: ("outer_eye_corner.L", 40.0, 2.6, 0.0), 9: ("nasion", 0.0, 2.8, -1.6), 11: ("nasolabial.L", 25.0, 2.8, 0.0),
+    12: ("nasolabial.L", 25.0, 2.8, 0.0), 13: ("nasolabial.L", 25.0, 2.8, 0.0), 14: ("mouth_corner.L", 30.0, 2.4, 0.0),
+    17: ("chin", 0.0, 2.6, 0.5),
+}  # fmt: skip
+
+
+def wrinkle_cam(rig, n: int) -> Camera:
+    """A close-up on the skin AU n wrinkles (ortho; the landmark raised by the table's last column, cm)."""
+    mark, yaw, half, up = WRINKLE_CAMS.get(n, ("nose_tip", 0.0, 6.0, 0.0))
+    p = rig.landmark(rig.rest, mark)
+    return Camera((float(p[0]), float(p[1]) + up, float(p[2])), yaw, 0.0, 60.0, True, half, 30.0, 20.0)
 
 
 def cam_for(n: int) -> str:
@@ -59,10 +78,14 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     lib = load_library()
     rig = load_rig(library=lib)
-    r = SceneRenderer(rig.mesh, width=W, height=H, samples=4, supersample=2, creases=rig.face.lattice.creases)
+    r = SceneRenderer(rig.mesh, width=W, height=H, samples=4, supersample=2, creases=rig.face.lattice.creases,
+                      maps=SkinMaps.from_rig(rig))
 
     def shot(aus, cam):
-        return r.image(rig.rest if not aus else rig.pose(aus).vertices, CAMS[cam])
+        if not aus:
+            return r.image(rig.rest, cam if isinstance(cam, Camera) else CAMS[cam], intensities={})
+        intensities = lib.expression_aus(aus) if aus in lib.expressions else parse_au_list(aus)
+        return r.image(rig.pose(intensities).vertices, cam if isinstance(cam, Camera) else CAMS[cam], intensities=intensities)
 
     def save(name, img):
         write_png(out / name, img, level=9)
@@ -89,12 +112,18 @@ def main(argv: list[str] | None = None) -> int:
                 save(f"{group}.png", sheet(pairs))
         if only is None:
             cells = [neutral["face"].copy()]
-            cells += [label(r.image(rig.pose(lib.expression_aus(e)).vertices, CAMS["face"]), e) for e in EMOTIONS]
+            cells += [label(shot(e, "face"), e) for e in EMOTIONS]
             save("emotions.png", grid(cells, 4))
-            cells = [label(r.image(rig.pose(lib.expression_aus(e)).vertices, CAMS["face"]), e)
-                     for e in MORE if e in lib.expressions]
+            cells = [label(shot(e, "face"), e) for e in MORE if e in lib.expressions]
             if cells:
                 save("more.png", grid(cells, 5))
+            rows = []  # every wrinkle at E, close up: neutral | E, two AUs a row
+            for n in sorted(n for n, au in rig.action_units.items() if au.wrinkles):
+                cam = wrinkle_cam(rig, n)
+                regions = ", ".join(sorted(rig.action_units[n].wrinkles))
+                rows.append([label(shot(None, cam), f"AU{n} neutral"), label(shot(f"AU{n}E", cam), f"AU{n}E {regions}")])
+            if rows:
+                save("wrinkles.png", sheet([rows[i] + (rows[i + 1] if i + 1 < len(rows) else []) for i in range(0, len(rows), 2)]))
     finally:
         r.release()
     return 0

@@ -433,7 +433,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.035
       darken: 0.25
     nose_side_lines:   # AU9: oblique wrinkles down the side of the nose
-      pattern: {kind: lines, origin: [4, 22.0], angle_deg: 65, spacing: 0.55, width: 0.1}
+      pattern: {kind: lines, origin: [4, 22.0], angle_deg: 62, spacing: 0.85, width: 0.12, count: 3, bend: 0.04}
       area: {kind: blob, center: [3.5, 23.5], sigma: [0.9, 1.4]}
       depth: 0.05
       darken: 0.3

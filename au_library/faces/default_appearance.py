@@ -98,7 +98,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.035",
         "      darken: 0.25",
         "    nose_side_lines:   # AU9: oblique wrinkles down the side of the nose",
-        f"      pattern: {{kind: lines, origin: [{wing}, {v('lid_lower')}], angle_deg: 65, spacing: 0.55, width: 0.1}}",
+        f"      pattern: {{kind: lines, origin: [{wing}, {v('lid_lower')}], angle_deg: 62, spacing: 0.85, width: 0.12, count: 3, bend: 0.04}}",
         f"      area: {{kind: blob, center: [{wing - 0.5}, {v('lid_cheek', 0.5)}], sigma: [0.9, 1.4]}}",
         "      depth: 0.05",
         "      darken: 0.3",
