@@ -1,10 +1,10 @@
 """The ``viewer`` back end and the ``facs-engine view`` command: a real window on the animated face.
 
 The window (:class:`facs_engine_plugins.gl.viewer.Viewer`) shows the face with the same renderer as
-the headless back end, plus a side panel drawn in GL:
+the headless back end, plus a side panel in Dear ImGui (imgui-bundle):
 
 * the timeline: frame counter, play/pause state, loop flag, a scrub bar;
-* a slider per AU of the library (0..1, ticks at the FACS letters A-E), and a slider per expression
+* a slider per AU of the library (0..1, shown with its FACS letter A-E), and a slider per expression
   (its weight to blend in). Moving a slider switches from timeline playback to the live pose
   ``clamp(AU sliders + sum of weight * expression AUs, 0, 1)`` posed by the rig.
 
@@ -34,7 +34,7 @@ from facs_engine.hookspecs import hookimpl
 from .gl import VIEWER_PACKAGES, unavailable_reason
 from .gl.settings import RenderSettings
 from .gl.viewer import Viewer
-from .gl.window import have_display, require_glfw
+from .gl.window import have_display, require_glfw, run_and_close
 
 __all__ = ["Viewer", "ViewerBackend", "ViewerOptions"]
 
@@ -108,19 +108,11 @@ def _view_command(args) -> int:
         panel=not args.no_panel, camera=args.camera, playing=not args.paused, shading=args.shading,
         lighting=args.lighting, screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
-    try:
-        if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)
-            from facs_engine.capture.live import follow
+    if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)
+        from facs_engine.capture.live import follow
 
-            follow(v, args.listen, max_frames=args.frames)
-        else:
-            v.run(max_frames=args.frames)
-        if args.screenshot:
-            v.screenshot("window", path=args.screenshot)
-            print(args.screenshot)
-    finally:
-        v.close()
-    return 0
+        v.run = lambda max_frames=None: follow(v, args.listen, max_frames=max_frames)  # type: ignore[method-assign]
+    return run_and_close(v, args.frames, args.screenshot)
 
 
 @hookimpl

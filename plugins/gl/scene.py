@@ -7,21 +7,27 @@
 * Gouraud shading by default (the paper's): lighting per vertex in the vertex shader, colours
   interpolated; ``shading="phong"`` lights per fragment instead (``shaders/lighting.glsl``).
 * Materials by triangle range (skin, sclera, iris with the mesh's iris colours, pupil, teeth); colours
-  are given in sRGB, lit in linear light, and encoded to sRGB once at the end (after the MSAA resolve
-  and the supersampling box filter, both done in linear light).
+  are given in sRGB and lit in linear light.
 * Appearance (a face with an ``appearance:`` section, :mod:`.skin_maps`): the skin's albedo is sampled
   per pixel from the baked colour map at the per-vertex ``skin_uv``, and the frame's active wrinkle
   regions perturb the normal per pixel and darken the folds (``set_intensities``); eyes and teeth
   keep their materials. Without maps, the per-part materials (the lips as a material range).
 * Lighting: a preset (:mod:`facs_engine.lighting`: ``default``, ``lab``, ``studio`` or a file) as uniforms.
+* Anti-aliasing (``aa``): ``fxaa`` (the default) lights, encodes to sRGB in the shader (per vertex for
+  Gouraud, per fragment for Phong) and writes a plain 8-bit image that a post-process pass
+  (``shaders/fxaa.frag.glsl``) smooths; on a CPU rasteriser that costs a fraction of multisampling.
+  ``msaa`` (``samples`` per pixel) and ``supersample`` > 1 keep the scene in linear light in an sRGB
+  target, resolve and box-filter there and encode once at the end (``fxaa`` with ``supersample`` > 1
+  is that path with ``samples`` MSAA, the look from before FXAA). ``none``: no anti-aliasing but
+  the supersampling asked for.
 * Cavities: the ambient-occlusion bake of :mod:`.occlusion`, per vertex. Back faces are lit two-sided
   but tinted a dark mouth red, so looking into the head through an opening never shows bright skin.
 * Cameras: :mod:`.camera` (the paper's four views and the 2x2 ``four`` layout).
 
-The passes, in order: ``render`` draws the scene into ``fbo_scene`` (MSAA when ``samples``) and
-resolves it into the linear texture ``tex_linear``; ``present`` box-filters and encodes that into a
-target (the offscreen ``fbo_out`` that ``read`` reads, or a window). A later pass (a post-process
-anti-aliasing filter, say) fits between the two.
+The passes, in order: ``render`` draws the scene into ``fbo_scene`` (MSAA when ``aa=msaa``) and
+resolves it into the texture ``tex_scene``; ``present`` filters that (FXAA, or the box filter and
+encoding) into a target: the offscreen ``fbo_out``, written upside down so that reading it back gives
+the top row first with no copy, or a window. ``read`` = ``present`` + ``read_pixels``.
 
 moderngl is imported lazily (by :mod:`.context`), so importing this module needs no GL.
 """
@@ -55,6 +61,7 @@ _GL_SRGB8_ALPHA8 = 0x8C43
 #: Texture units: 0 is the resolve pass's, the skin maps take the next two.
 _COLOR_UNIT, _WRINKLE_UNIT = 1, 2
 _GL_FRAMEBUFFER_SRGB = 0x8DB9
+_GL_RGBA8 = 0x8058
 
 
 @dataclass
@@ -191,7 +198,11 @@ class SceneRenderer:
 
     def _build(self, mesh: FaceMesh, creases: Iterable[int]) -> None:
         s, ctx = self.settings, self.ctx
-        self.samples = 0 if s.samples <= 1 else min(s.samples, int(ctx.max_samples))
+        #: True: the scene is drawn sRGB-encoded into a plain 8-bit target (aa fxaa/none, no supersampling).
+        self.encoded = s.aa != "msaa" and self.supersample == 1
+        # Multisampled: aa=msaa, and fxaa with supersampling (the linear path, as before FXAA).
+        msaa = s.aa == "msaa" or (s.aa == "fxaa" and self.supersample > 1)
+        self.samples = min(s.samples, int(ctx.max_samples)) if msaa and s.samples > 1 else 0
 
         V = mesh.rest.shape[0]
         self.n_vertices = V
@@ -204,12 +215,20 @@ class SceneRenderer:
         self.glc.make_current()
         # The wrinkle shader is a program of its own, drawn only on the triangles the frame's active
         # regions can change: llvmpipe pays for its code on every fragment, even where it is skipped.
-        self.prog = {name: shaders.program(ctx, name, WRINKLES=0) for name in SHADINGS}
-        self.prog_wrinkled = {name: shaders.program(ctx, name, WRINKLES=1) for name in SHADINGS} if self.maps else {}
+        enc = int(self.encoded)
+        self.prog = {name: shaders.program(ctx, name, ENCODE=enc, WRINKLES=0) for name in SHADINGS}
+        self.prog_wrinkled = {name: shaders.program(ctx, name, ENCODE=enc, WRINKLES=1) for name in SHADINGS} if self.maps else {}
         self.prog_flat = shaders.program(ctx, "flat")
-        # Offscreen: an sRGB output texture encodes in hardware; a window: encode in the shader.
-        self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0)
-        self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=1)
+        # The final pass, offscreen (flipped, for a top-row-first readback) and into a window.
+        if self.encoded and s.aa == "fxaa":
+            self.prog_final = shaders.program(ctx, "fullscreen", "fxaa", FLIP=1)
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "fxaa", FLIP=0)
+        elif self.encoded:  # aa=none: offscreen reads the scene itself; a window gets a copy
+            self.prog_final = None
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=1, ENCODE=0, FLIP=0)
+        else:  # linear light: offscreen an sRGB output texture encodes in hardware, a window in the shader
+            self.prog_final = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=0, FLIP=1)
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=self.supersample, ENCODE=1, FLIP=0)
 
         self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
         self.vbo_pos = ctx.buffer(reserve=V * 12, dynamic=True)
@@ -240,13 +259,14 @@ class SceneRenderer:
         for prog in (*self.prog.values(), *self.prog_wrinkled.values()):
             self._set_lighting(prog)
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
-        self.vao_final = ctx.vertex_array(self.prog_final, [])
+        self.vao_final = ctx.vertex_array(self.prog_final, []) if self.prog_final is not None else None
         self.vao_final_encode = ctx.vertex_array(self.prog_final_encode, [])
 
         self._make_targets()
 
         self._pos = np.zeros((V, 3), dtype=np.float32)
         self._nrm = np.zeros((V, 4), dtype=np.float32)
+        self._nrm_next = np.zeros((V, 3), dtype=np.float32)  # this frame's normals, before the upload
         self._have = False
         if s.occlusion * self.lighting.occlusion > 0:
             ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
@@ -315,42 +335,49 @@ class SceneRenderer:
         if max(W, H) > limit:
             raise FacsError(f"render size {W}x{H} (with supersample {self.supersample}) exceeds the GL limit {limit}")
         self.render_size = (W, H)
-        # The scene is lit in linear light and stored sRGB-encoded (8 bits, no banding): with
-        # GL_FRAMEBUFFER_SRGB on, writes and the MSAA resolve encode, and sampling decodes. Half-float
-        # targets cost llvmpipe about 1.6x the draw time with 4x MSAA.
-        self.tex_linear = ctx.texture((W, H), 4, internal_format=_GL_SRGB8_ALPHA8)
-        self._targets = [self.tex_linear]
+        # Linear light is stored sRGB-encoded (8 bits, no banding): with GL_FRAMEBUFFER_SRGB on, writes
+        # and the MSAA resolve encode, and sampling decodes. Half-float targets cost llvmpipe about 1.6x
+        # the draw time with 4x MSAA. The hardware encoding itself costs llvmpipe per fragment, hence the
+        # encoded path (aa fxaa/none) encodes in the shader and writes a plain 8-bit target.
+        fmt = _GL_RGBA8 if self.encoded else _GL_SRGB8_ALPHA8
+        self.tex_scene = ctx.texture((W, H), 4, internal_format=fmt)
+        self.tex_scene.repeat_x = self.tex_scene.repeat_y = False  # FXAA's taps clamp at the border
+        self.tex_scene.filter = (ctx.LINEAR, ctx.LINEAR)
+        self._targets = [self.tex_scene]
         if self.samples:
-            msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=_GL_SRGB8_ALPHA8)
+            msaa = ctx.texture((W, H), 4, samples=self.samples, internal_format=fmt)
             msaa_depth = ctx.depth_renderbuffer((W, H), samples=self.samples)
             self.fbo_scene = ctx.framebuffer([msaa], msaa_depth)
-            self.fbo_linear = ctx.framebuffer([self.tex_linear])
-            self._targets += [msaa, msaa_depth, self.fbo_scene, self.fbo_linear]
+            self.fbo_resolved = ctx.framebuffer([self.tex_scene])
+            self._targets += [msaa, msaa_depth, self.fbo_scene, self.fbo_resolved]
         else:
             depth = ctx.depth_renderbuffer((W, H))
-            self.fbo_scene = ctx.framebuffer([self.tex_linear], depth)
-            self.fbo_linear = self.fbo_scene
+            self.fbo_scene = ctx.framebuffer([self.tex_scene], depth)
+            self.fbo_resolved = self.fbo_scene
             self._targets += [depth, self.fbo_scene]
-        out = ctx.texture((self.width, self.height), 4, internal_format=_GL_SRGB8_ALPHA8)
-        self.fbo_out = ctx.framebuffer([out])
-        self._targets += [out, self.fbo_out]
-        self._readbuf = bytearray(self.width * self.height * 3)
+        if self.prog_final is not None:
+            out = ctx.texture((self.width, self.height), 4, internal_format=fmt)
+            self.fbo_out = ctx.framebuffer([out])
+            self._targets += [out, self.fbo_out]
+        else:
+            self.fbo_out = None
+            self._flipbuf = np.empty((self.height, self.width, 3), dtype=np.uint8)
 
     # -- geometry ---------------------------------------------------------------------------------
-    def set_vertices(self, vertices: np.ndarray) -> None:
-        """New positions (V, 3) cm: recompute normals, upload the blocks that changed."""
+    def set_vertices(self, vertices: np.ndarray, normals: np.ndarray | None = None) -> None:
+        """New positions (V, 3) cm: recompute normals (unless given, (V, 3) unit), upload the blocks that changed."""
         v = np.asarray(vertices, dtype=np.float32)
         if v.shape != (self.n_vertices, 3):
             raise FacsError(f"frame has vertices of shape {v.shape}, the mesh has {self.n_vertices}")
         t0 = time.perf_counter()
-        n = self.normals(v)
+        n = self.vertex_normals(v) if normals is None else normals
         t1 = time.perf_counter()
         self.glc.make_current()
         if not self._have:
             self._pos[:] = v
             self._nrm[:, :3] = n
-            self.vbo_pos.write(self._pos.tobytes())
-            self.vbo_nrm.write(self._nrm.tobytes())
+            self.vbo_pos.write(self._pos)
+            self.vbo_nrm.write(self._nrm)
             self.timings.uploaded_bytes += self._pos.nbytes + self._nrm.nbytes
             self._have = True
         else:
@@ -359,6 +386,10 @@ class SceneRenderer:
         t2 = time.perf_counter()
         self.timings.normals += t1 - t0
         self.timings.upload += t2 - t1
+
+    def vertex_normals(self, vertices: np.ndarray) -> np.ndarray:
+        """(V, 3) unit normals of ``vertices`` into a buffer of the renderer's (valid until the next call)."""
+        return self.normals(np.asarray(vertices, dtype=np.float32), out=self._nrm_next)
 
     def _upload_changed(self, cpu: np.ndarray, new: np.ndarray, buf, cols: slice) -> None:
         changed = np.any(cpu[:, cols] != new, axis=1)
@@ -375,7 +406,7 @@ class SceneRenderer:
         row = cpu.shape[1] * 4
         for s, e in zip(starts, ends):
             a, b = s * B, min(e * B, len(cpu))
-            buf.write(cpu[a:b].tobytes(), offset=a * row)
+            buf.write(cpu[a:b], offset=a * row)  # a contiguous row range: no copy
             self.timings.uploaded_bytes += (b - a) * row
 
     @property
@@ -402,10 +433,12 @@ class SceneRenderer:
         ctx = self.ctx
         self.glc.make_current()
         ss = self.supersample
-        bg = srgb_to_linear(self.background)
+        colour = (lambda c: tuple(float(x) for x in c)) if self.encoded else linear_tuple
+        bg = colour(self.background)
         fbo = self.fbo_scene
         fbo.use()
-        ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
+        if not self.encoded:
+            ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
         fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
@@ -419,6 +452,7 @@ class SceneRenderer:
             wprog = self.prog_wrinkled[shading]
             self._set_wrinkle_uniforms(wprog)
         views = self.viewports(camera)
+        self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
@@ -445,54 +479,128 @@ class SceneRenderer:
                     wrinkled.render(ctx.TRIANGLES, vertices=split[1])
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
-                self.prog_flat["u_color"].value = linear_tuple(WIRE_COLOR)
+                self.prog_flat["u_color"].value = colour(WIRE_COLOR)
                 ctx.wireframe = True
                 self.vao_flat.render(ctx.TRIANGLES)
                 ctx.wireframe = False
         if len(views) > 1:  # thin separators between the quadrants
-            line = linear_tuple(np.asarray(self.background) * 0.7)
-            W, H = self.render_size
-            wl, hb = self.width // 2, self.height // 2
-            fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
-            fbo.clear(*line, 1.0, viewport=(0, hb * ss - (ss + 1) // 2, W, ss))
+            self._separators(fbo, colour(np.asarray(self.background) * 0.7), ss)
         ctx.disable(ctx.DEPTH_TEST)
         if self.samples:
-            ctx.copy_framebuffer(self.fbo_linear, self.fbo_scene)
-        ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
+            ctx.copy_framebuffer(self.fbo_resolved, self.fbo_scene)
+        if not self.encoded:
+            ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
         self.timings.draw += time.perf_counter() - t0
 
-    def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:
-        """Box-filter the linear image and sRGB-encode it into ``target`` at ``origin``.
+    def _separators(self, fbo, line, ss: int, flipped: bool = False) -> None:
+        """The lines between the quadrants of the four-view layout (``flipped``: in the upside-down image)."""
+        W, H = self.width * ss, self.height * ss
+        wl, hb = self.width // 2, self.height // 2
+        row = hb * ss - (ss + 1) // 2
+        fbo.clear(*line, 1.0, viewport=(wl * ss - (ss + 1) // 2, 0, ss, H))
+        fbo.clear(*line, 1.0, viewport=(0, H - row - ss if flipped else row, W, ss))
 
-        ``target`` None is the offscreen sRGB image that :meth:`read` reads; any other framebuffer
-        (a window's) gets the encoding done in the shader.
+    #: Pixels added around the face's rectangle for the FXAA pass (its taps reach 1 pixel, its blend 4).
+    AA_MARGIN = 6
+
+    def _face_rect(self, cam: Camera, viewport: Viewport) -> tuple[int, int, int, int]:
+        """(x, y, w, h) of the image, rows from the top, that can hold the mesh in this view: the
+        projected corners of the current vertices' box, clipped to the viewport; the whole viewport
+        where a corner is behind the camera."""
+        x, y, w, h = viewport
+        top = self.height - (y + h)  # the viewport's first row from the top
+        box = np.array(np.meshgrid(*zip(self._pos.min(axis=0), self._pos.max(axis=0)), indexing="ij")).reshape(3, -1).T
+        clip = np.c_[box, np.ones(8)] @ cam.matrix(w / h).T
+        if not (clip[:, 3] > 1e-9).all():
+            return (x, top, w, h)
+        px = cam.project(box, w, h)
+        m = self.AA_MARGIN
+        x0, y0 = np.floor(px.min(axis=0)).astype(int) - m
+        x1, y1 = np.ceil(px.max(axis=0)).astype(int) + m
+        x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+        if x1 <= x0 or y1 <= y0:
+            return (x, top, 0, 0)
+        return (x + x0, top + y0, x1 - x0, y1 - y0)
+
+    def present(self, target=None, origin: tuple[int, int] = (0, 0)) -> None:
+        """Filter the scene image (FXAA, or box filter + sRGB encoding) into ``target`` at ``origin``.
+
+        ``target`` None is the offscreen image that :meth:`read_pixels` reads (written upside down; with
+        ``aa=none`` there is no pass, the scene itself is read); any other framebuffer (a window's)
+        gets the image upright, encoded in the shader where the scene is linear.
         """
+        offscreen = target is None
+        if offscreen and self.prog_final is None:
+            return
         self.glc.make_current()
         ctx = self.ctx
-        offscreen = target is None
         target = self.fbo_out if offscreen else target
         target.use()
         target.viewport = (origin[0], origin[1], self.width, self.height)
-        self.tex_linear.use(0)
+        self.tex_scene.use(0)
         prog, vao = (self.prog_final, self.vao_final) if offscreen else (self.prog_final_encode, self.vao_final_encode)
         prog["u_tex"].value = 0
         prog["u_origin"].value = tuple(int(o) for o in origin)
+        size = prog.get("u_size", None)  # only the flipping passes use it
+        if size is not None:
+            size.value = (self.width, self.height)
         ctx.disable(ctx.DEPTH_TEST)
-        if offscreen:
+        srgb_out = offscreen and not self.encoded  # the sRGB output texture encodes in hardware
+        if srgb_out:
             ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
-        vao.render(ctx.TRIANGLES, vertices=3)
-        if offscreen:
+        if offscreen and self.encoded:
+            # FXAA leaves flat background as it is: clear the image to it (nearly free) and filter
+            # only the rectangles that can hold the face (on llvmpipe the pass costs per pixel).
+            bg = tuple(float(c) for c in self.background)
+            target.clear(*bg, 1.0)
+            if len(self._aa_rects) > 1:
+                self._separators(target, tuple(float(c) for c in np.asarray(self.background) * 0.7), 1, flipped=True)
+            for rect in self._aa_rects:
+                if rect[2] > 0 and rect[3] > 0:
+                    target.scissor = rect
+                    vao.render(ctx.TRIANGLES, vertices=3)
+            target.scissor = None
+        else:
+            vao.render(ctx.TRIANGLES, vertices=3)
+        if srgb_out:
             ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
 
-    def read(self) -> np.ndarray:
-        """(H, W, 3) uint8 sRGB image of the last render, top row first (a new array)."""
+    def read_pixels(self, out: np.ndarray | None = None) -> np.ndarray:
+        """The image :meth:`present` made, (H, W, 3) uint8 sRGB, top row first: into ``out`` or a new array.
+
+        ``out``: a C-contiguous (H, W, 3) uint8 array to reuse (no allocation per frame).
+        """
         t0 = time.perf_counter()
-        self.present()
-        self.fbo_out.read_into(self._readbuf, components=3, alignment=1)
-        img = np.frombuffer(self._readbuf, dtype=np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
+        shape = (self.height, self.width, 3)
+        if out is None:
+            out = np.empty(shape, dtype=np.uint8)
+        elif out.shape != shape or out.dtype != np.uint8 or not out.flags.c_contiguous:
+            raise ValueError(f"read_pixels needs a C-contiguous {shape} uint8 array, got {out.dtype} {out.shape}")
+        self.glc.make_current()
+        if self.fbo_out is not None:
+            self.fbo_out.read_into(out, components=3, alignment=1)
+        else:  # aa=none: the scene as drawn, bottom row first
+            self.fbo_scene.read_into(self._flipbuf, components=3, alignment=1)
+            np.copyto(out, self._flipbuf[::-1])
         self.timings.readback += time.perf_counter() - t0
         self.timings.frames += 1
-        return img
+        return out
+
+    def submit(self, camera: str | Camera | None = None) -> None:
+        """:meth:`render` + :meth:`present` offscreen, then flush: the GL work runs on (on llvmpipe, its
+        threads rasterise the last pass) while the caller does other work; :meth:`read_pixels` waits."""
+        self.render(camera)
+        t0 = time.perf_counter()
+        self.present()
+        self.glc.flush()
+        self.timings.draw += time.perf_counter() - t0
+
+    def read(self, out: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`present` + :meth:`read_pixels`: the last render as (H, W, 3) uint8 sRGB, top row first."""
+        t0 = time.perf_counter()
+        self.present()
+        self.timings.draw += time.perf_counter() - t0
+        return self.read_pixels(out)
 
     def image(
         self, vertices: np.ndarray | None = None, camera: str | Camera | None = None, wireframe: bool | None = None,
@@ -518,7 +626,7 @@ class SceneRenderer:
         names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
         objs += [*getattr(self, "prog_wrinkled", {}).values(), *(v for pair in getattr(self, "vao_split", {}).values() for v in pair)]
-        objs += [getattr(self, n) for n in names if hasattr(self, n)]
+        objs += [getattr(self, n) for n in names if getattr(self, n, None) is not None]
         for obj in objs:
             obj.release()
         if self._own_context:

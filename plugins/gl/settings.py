@@ -34,7 +34,12 @@ class RenderSettings(BaseModel):
     shading: Literal["gouraud", "phong"] | None = Field(
         None, description="per-vertex (the paper's) or per-pixel lighting; default: the lighting preset's (gouraud)"
     )
-    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel (0 or 1: none)")
+    aa: Literal["fxaa", "msaa", "none"] = Field(
+        "fxaa",
+        description="anti-aliasing: a post-process pass (fast on a CPU rasteriser; with supersample > 1, "
+        "MSAA as for msaa), multisampling, or none",
+    )
+    samples: int = Field(4, ge=0, le=16, description="MSAA samples per pixel with aa=msaa (0 or 1: none)")
     supersample: int = Field(1, ge=1, le=4, description="render at N x the size and box-filter down")
     background: str | None = Field(
         None, description="background colour, sRGB: '#rrggbb' or 'r,g,b'; default: the lighting preset's"

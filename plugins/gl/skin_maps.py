@@ -18,10 +18,18 @@ import numpy as np
 from facs_engine.appearance import BakedAppearance, WrinkleDriver, bake_appearance
 from facs_engine.uv import skin_side, skin_uv
 
+from .color import srgb_to_linear
+
 #: Regions the shader sums per fragment at most (``MAX_ACTIVE`` in shaders/appearance.glsl).
 MAX_ACTIVE = 16
 
-_GL_SRGB8_ALPHA8 = 0x8C43
+
+def linear_rgba(image: np.ndarray) -> np.ndarray:
+    """(H, W, 4) uint8 sRGB (alpha linear) -> (H, W, 4) float16 linear light."""
+    c = np.asarray(image, dtype=np.float32) / 255.0
+    c[..., :3] = srgb_to_linear(c[..., :3])
+    return np.ascontiguousarray(c, dtype=np.float16)
+
 
 _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
@@ -81,8 +89,11 @@ class SkinMaps:
             baked = bake_appearance(rig.face, mesh)
             driver = WrinkleDriver.compile(rig.face.appearance, rig.action_units)
             skin = _skin_triangles(mesh)
-            tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas.skin_rect)
-            maps = cls(baked, attrs, driver, tris, _texels_per_cm(mesh, skin, attrs[:, :2], baked.color.shape[:2]))
+            tpc = _texels_per_cm(mesh, skin, attrs[:, :2], baked.color.shape[:2])
+            # |grad s|, |grad t| on the skin, 1/cm: turn the atlas's dh/ds, dh/dt (cm) into slopes
+            per_cm = (tpc / baked.color.shape[1], tpc / baked.color.shape[0])
+            tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas, per_cm)
+            maps = cls(baked, attrs, driver, tris, tpc)
             _CACHE[rig] = maps
         return maps
 
@@ -135,25 +146,53 @@ def _texels_per_cm(mesh, skin: np.ndarray, st: np.ndarray, shape: tuple[int, int
     return float(np.sqrt(np.median(tex[ok] / area[ok]))) if ok.any() else 1.0
 
 
-def _region_triangles(triangles: np.ndarray, skin: np.ndarray, st: np.ndarray, skin_rect: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Per region, the skin triangles whose (s, t) bounding box meets the region's tile."""
-    corners = st[triangles]
+#: A texel whose slope + darkening (at weight 1) is below this shows no wrinkle: it would change a
+#: pixel by under a tenth of an 8-bit level (1/255 = 4e-3 of full scale).
+DETAIL_EPS = 4e-4
+
+
+def _region_triangles(
+    triangles: np.ndarray, skin: np.ndarray, st: np.ndarray, atlas, per_cm: tuple[float, float]
+) -> tuple[np.ndarray, ...]:
+    """Per region, the skin triangles whose (s, t) bounding box holds a texel of the region's tile with
+    detail (a summed-area table of the tile's non-zero texels; one texel of margin for filtering)."""
+    corners = st[triangles].astype(np.float64)
     lo, hi = corners.min(axis=1), corners.max(axis=1)
+    H, W = atlas.texels.shape[:2]
     out = []
-    for s0, t0, s1, t1 in skin_rect:
+    for (s0, t0, s1, t1), (a0, b0, a1, b1) in zip(atlas.skin_rect, atlas.atlas_rect):
         meets = skin & (s1 > s0) & (lo[:, 0] <= s1) & (hi[:, 0] >= s0) & (lo[:, 1] <= t1) & (hi[:, 1] >= t0)
-        out.append(np.flatnonzero(meets).astype(np.int32))
+        idx = np.flatnonzero(meets)
+        if len(idx):
+            x0, x1 = int(round(a0 * W)), int(round(a1 * W))
+            y0, y1 = int(round(b0 * H)), int(round(b1 * H))
+            tile = atlas.texels[y0:y1, x0:x1, :3]
+            detail = np.abs(tile[..., 0]) * per_cm[0] + np.abs(tile[..., 1]) * per_cm[1] + np.abs(tile[..., 2])
+            busy = (detail > DETAIL_EPS).astype(np.int64)
+            sat = np.zeros((busy.shape[0] + 1, busy.shape[1] + 1), np.int64)
+            sat[1:, 1:] = busy.cumsum(0).cumsum(1)
+            tw, th = busy.shape[1], busy.shape[0]
+            # the triangle's box in tile texels, one texel wider each side
+            cx0 = np.clip(np.floor((lo[idx, 0] - s0) / (s1 - s0) * tw) - 1, 0, tw).astype(int)
+            cx1 = np.clip(np.ceil((hi[idx, 0] - s0) / (s1 - s0) * tw) + 1, 0, tw).astype(int)
+            cy0 = np.clip(np.floor((lo[idx, 1] - t0) / (t1 - t0) * th) - 1, 0, th).astype(int)
+            cy1 = np.clip(np.ceil((hi[idx, 1] - t0) / (t1 - t0) * th) + 1, 0, th).astype(int)
+            count = sat[cy1, cx1] - sat[cy0, cx1] - sat[cy1, cx0] + sat[cy0, cx0]
+            idx = idx[count > 0]
+        out.append(idx.astype(np.int32))
     return tuple(out)
 
 
 class SkinTextures:
-    """The colour map (sRGB8_ALPHA8, mipmapped) and the wrinkle atlas (RGBA16F) in a moderngl context."""
+    """The colour map (decoded to linear light once, RGBA16F, mipmapped) and the wrinkle atlas (RGBA16F)
+    in a moderngl context. Linear half floats, not sRGB8: llvmpipe's sRGB decode per fetch cost the
+    frame x1.24 against x1.07 (measured at 640x480, load 6)."""
 
     def __init__(self, ctx, maps: SkinMaps):
-        color = np.ascontiguousarray(maps.baked.color, dtype=np.uint8)
+        color = linear_rgba(maps.baked.color)
         h, w = color.shape[:2]
         # Image order, row 0 first: GL's first row is t = 0, the skin_uv convention (upload as is).
-        self.color = ctx.texture((w, h), 4, color.tobytes(), internal_format=_GL_SRGB8_ALPHA8)
+        self.color = ctx.texture((w, h), 4, color.tobytes(), dtype="f2")
         self.color.repeat_x = self.color.repeat_y = False
         self.color.build_mipmaps()
         self.color.filter = (ctx.LINEAR_MIPMAP_NEAREST, ctx.LINEAR)  # one bilinear fetch at the view's level

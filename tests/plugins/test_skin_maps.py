@@ -26,7 +26,9 @@ def maps(rig):
 
 @pytest.fixture(scope="module")
 def mapped(rig, maps):
-    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, maps=maps)
+    # MSAA, not the default FXAA: a post-process filter would spread any change along the edges it
+    # smooths, and these tests locate the changes to the pixel
+    r = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, maps=maps, aa="msaa")
     yield r
     r.release()
 
@@ -99,7 +101,7 @@ def test_one_sided_au_wrinkles_one_side(rig, mapped):
 def test_colour_map_changes_only_skin_pixels(rig, maps, mapped):
     verts = rig.pose(parse_au_list("AU25E+AU26E")).vertices  # teeth visible
     on = mapped.image(verts, "front", intensities={})
-    plain = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, appearance=False, maps=maps)
+    plain = SceneRenderer(rig.mesh, width=SIZE, height=SIZE, creases=rig.face.lattice.creases, appearance=False, maps=maps, aa="msaa")
     try:
         assert plain.maps is None
         off = plain.image(verts, "front")

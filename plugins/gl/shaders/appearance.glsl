@@ -28,7 +28,7 @@ uniform float u_color_lod;  // the colour map's mip level for this view (texels 
 // An explicit level, not texture(): llvmpipe's per-pixel level of detail costs more than the fetch
 // (x1.3 the frame against x1.08). The renderer picks the level from the view's scale.
 vec3 skin_albedo(vec2 st) {
-    return u_mapped ? textureLod(u_color, st, u_color_lod).rgb : u_kd;  // an sRGB8 texture samples linear
+    return u_mapped ? textureLod(u_color, st, u_color_lod).rgb : u_kd;  // the map is stored linear
 }
 
 bool wrinkles_on() {

@@ -1,6 +1,9 @@
 #version 330
+// ENCODE (#defined by the loader): 1 writes sRGB-encoded colours to a plain 8-bit target (encoded
+// per fragment: the albedo is per pixel); 0 writes linear light to an sRGB target.
 #include "lighting.glsl"
 #include "appearance.glsl"
+#include "srgb.glsl"
 uniform bool u_ortho;
 in vec3 v_front_d;
 in vec3 v_front_s;
@@ -31,6 +34,9 @@ void main() {
         }
     }
 #endif
-    vec3 c = gl_FrontFacing ? albedo * d + s : albedo * v_back_d + v_back_s;
-    f_color = vec4(max(c, 0.0), 1.0);
+    vec3 c = max(gl_FrontFacing ? albedo * d + s : albedo * v_back_d + v_back_s, 0.0);
+#if ENCODE
+    c = srgb_encode(c);
+#endif
+    f_color = vec4(c, 1.0);
 }

@@ -1,7 +1,7 @@
 #version 330
 // The paper's shading: lit per vertex, the light interpolated; back faces tinted by u_back. The light
 // is passed without the albedo (diffuse x albedo + specular) so the fragment shader can take the
-// albedo from the colour map, per pixel.
+// albedo from the colour map, per pixel. ENCODE: see gouraud.frag.glsl.
 #include "lighting.glsl"
 uniform mat4 u_view;
 uniform mat4 u_proj;

@@ -1,7 +1,9 @@
 #version 330
 // Lit per fragment with the same model as the Gouraud program; wrinkles perturb the normal directly.
+// ENCODE as there.
 #include "lighting.glsl"
 #include "appearance.glsl"
+#include "srgb.glsl"
 uniform bool u_ortho;
 in vec3 v_pos;
 in vec3 v_nrm;
@@ -26,5 +28,9 @@ void main() {
     vec3 d, s;
     light_terms(gl_FrontFacing ? N : -N, V, v_ao, d, s);
     vec3 c = albedo * d + s;
-    f_color = vec4(gl_FrontFacing ? c : c * u_back, 1.0);
+    c = gl_FrontFacing ? c : c * u_back;
+#if ENCODE
+    c = srgb_encode(c);
+#endif
+    f_color = vec4(c, 1.0);
 }
