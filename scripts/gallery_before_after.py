@@ -50,8 +50,13 @@ def render_shots(npz: Path) -> None:
         "mouth": Camera((0.9, -7.3, 9.0), 35.0, 4.0, 60.0, True, 3.2, 30.0, 20.0),
         "side": Camera((0.0, -6.5, 9.0), 90.0, 0.0, 60.0, True, 4.5, 30.0, 20.0),
     }
-    lib = load_library()
-    rig = load_rig(library=lib)
+    try:
+        lib = load_library()
+        rig = load_rig(library=lib)
+    except Exception:  # an older checkout whose actuator kinds were plugin modules this install doesn't list
+        plugins = _with_old_actuator_plugins()
+        lib = load_library(plugins=plugins)
+        rig = load_rig(library=lib, plugins=plugins)
     try:  # the colour map and wrinkles, where the checkout has them
         from facs_engine_plugins.gl.skin_maps import SkinMaps
 
@@ -76,6 +81,23 @@ def render_shots(npz: Path) -> None:
     finally:
         r.release()
     np.savez_compressed(npz, **imgs)
+
+
+def _with_old_actuator_plugins():
+    """default_plugins() plus an older checkout's ``eyelid`` and ``sphincter`` plugin modules."""
+    import importlib
+
+    from facs_engine.api import default_plugins
+
+    plugins = default_plugins()
+    for name in ("eyelid", "sphincter"):
+        try:
+            module = importlib.import_module(f"facs_engine_plugins.{name}")
+        except ImportError:
+            continue
+        if not plugins.pm.is_registered(module):
+            plugins.pm.register(module)
+    return plugins
 
 
 def _render_in(tree: Path, npz: Path) -> None:

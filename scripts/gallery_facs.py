@@ -120,8 +120,7 @@ def main(argv: list[str] | None = None) -> int:
             rows = []  # every wrinkle at E, close up: neutral | E, two AUs a row
             for n in sorted(n for n, au in rig.action_units.items() if au.wrinkles):
                 cam = wrinkle_cam(rig, n)
-                regions = ", ".join(sorted(rig.action_units[n].wrinkles))
-                rows.append([label(shot(None, cam), f"AU{n} neutral"), label(shot(f"AU{n}E", cam), f"AU{n}E {regions}")])
+                rows.append([label(shot(None, cam), f"AU{n} neutral"), label(shot(f"AU{n}E", cam), f"AU{n}E")])
             if rows:
                 save("wrinkles.png", sheet([rows[i] + (rows[i + 1] if i + 1 < len(rows) else []) for i in range(0, len(rows), 2)]))
     finally:

@@ -425,7 +425,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       pattern: {kind: bulge, center: [3.5, 8.8], sigma: [1.6, 0.7], angle_deg: -15}
       depth: 0.12
     nose_bridge_lines:   # AU9: horizontal wrinkles across the root of the nose
-      pattern: {kind: lines, origin: [0, 18.0], angle_deg: 8, spacing: 1.6, width: 0.2}
+      pattern: {kind: lines, origin: [0, 18.0], angle_deg: 8, spacing: 1.5, width: 0.2, count: 3, bend: 0.03}
       area:
         kind: outline
         points: [[0, 15.0], [3.0, 15.5], [3.4, 21.5], [0, 21.8]]
@@ -438,7 +438,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.05
       darken: 0.3
     crows_feet:   # AU6: lines fanning out from the outer eye corner
-      pattern: {kind: radial, center: [13.2, 18.0], angles_deg: [-40, 40], count: 4, inner: 0.9, outer: 3.6, width: 0.13}
+      pattern: {kind: radial, center: [13.2, 18.0], angles_deg: [-38, 30], count: 5, inner: 1.0, outer: 3.0, width: 0.11}
       depth: 0.06
       darken: 0.35
     lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it
@@ -464,7 +464,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.18
       darken: 0.45
     chin_dimpling:   # AU17: 'orange peel' pits on the chin boss
-      pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}
+      pattern: {kind: pits, spacing: 0.6, size: 0.13, aspect: 0.45, jitter: 0.5, seed: 17}
       area:
         kind: outline
         points: [[0, 44.4], [2.4, 44.6], [3.4, 45.6], [2.6, 46.7], [0, 46.9]]

@@ -89,7 +89,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         f"      pattern: {{kind: bulge, center: [{ic - 1.5}, {v('brow_top', -0.2)}], sigma: [1.6, 0.7], angle_deg: -15}}",
         "      depth: 0.12",
         "    nose_bridge_lines:   # AU9: horizontal wrinkles across the root of the nose",
-        f"      pattern: {{kind: lines, origin: [0, {v('socket_back')}], angle_deg: 8, spacing: 1.6, width: 0.2}}",
+        f"      pattern: {{kind: lines, origin: [0, {v('socket_back')}], angle_deg: 8, spacing: 1.5, width: 0.2, count: 3, bend: 0.03}}",
         "      area:",
         "        kind: outline",
         "        points: " + pts((0, v("lid_margin_upper")), (wing - 1.0, v("lid_margin_upper", 0.5)),
@@ -103,8 +103,8 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.05",
         "      darken: 0.3",
         "    crows_feet:   # AU6: lines fanning out from the outer eye corner",
-        f"      pattern: {{kind: radial, center: [{oc + 0.2}, {v('socket_back')}], angles_deg: [-40, 40], count: 4,"
-        " inner: 0.9, outer: 3.6, width: 0.13}",
+        f"      pattern: {{kind: radial, center: [{oc + 0.2}, {v('socket_back')}], angles_deg: [-38, 30], count: 5,"
+        " inner: 1.0, outer: 3.0, width: 0.11}",
         "      depth: 0.06",
         "      darken: 0.35",
         "    lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it",
@@ -131,7 +131,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.18",
         "      darken: 0.45",
         "    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss",
-        "      pattern: {kind: pits, spacing: 0.6, size: 0.15, aspect: 0.45, seed: 17}",   # rows ~2x taller than cols here
+        "      pattern: {kind: pits, spacing: 0.6, size: 0.13, aspect: 0.45, jitter: 0.5, seed: 17}",   # rows ~2x taller than cols here
         "      area:",
         "        kind: outline",
         "        points: " + pts((0, v("mentolabial", 0.4)), (2.4, v("mentolabial", 0.6)), (3.4, v("chin", 0.6)),
