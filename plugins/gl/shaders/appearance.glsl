@@ -2,7 +2,7 @@
 //   v_st        (s, t, side): facs_engine.uv.skin_uv (image convention) and skin_side (+1 left half,
 //               -1 right half, 0 midline), interpolated; zeros off the skin
 //   u_mapped    this draw range takes its albedo from u_color (the skin of a face with `appearance:`)
-//   u_color     the colour map (BakedAppearance.color, sRGB8_ALPHA8, uploaded top row first, as is)
+//   u_color     the colour map (BakedAppearance.color decoded to linear, RGBA16F, top row first, as is)
 //   u_wrinkles  the wrinkle atlas (WrinkleAtlas.texels, RGBA16F, uploaded as is),
 //               texel = (dh/ds, dh/dt, darkening, height): the height gradient in texture units (cm)
 //   u_active    number of regions with a non-zero weight on either side this frame (<= MAX_ACTIVE)
