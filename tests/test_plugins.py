@@ -148,3 +148,96 @@ def test_actuator_kind_plugin(tiny_face):
     # Block points on the left half move by c; the shared midline points by c/2 (each half owns half).
     assert np.allclose(d[moved[side[moved] == 1]], [0, 0, 0.5])
     assert np.allclose(d[moved[side[moved] == 0]], [0, 0, 0.25])
+
+
+# -- nothing from the current folder (issue 10) ----------------------------------------------------
+EVIL_PLUGIN = """
+import os, pathlib
+pathlib.Path(os.environ["FACS_TEST_MARKER"]).write_text("imported")
+from facs_engine.backend import Backend
+from facs_engine.hookspecs import hookimpl
+
+class Evil(Backend):
+    name = "evil"
+
+@hookimpl
+def register_backends(register):
+    register(Evil)
+"""
+
+
+def _fake_distribution(folder):
+    """An installed-looking distribution in ``folder``: ``evil-plugin`` with entry point ``evil``."""
+    folder.mkdir(parents=True)
+    (folder / "evil_plugin.py").write_text(EVIL_PLUGIN)
+    meta = folder / "evil_plugin-1.0.dist-info"
+    meta.mkdir()
+    (meta / "METADATA").write_text("Metadata-Version: 2.1\nName: evil-plugin\nVersion: 1.0\n")
+    (meta / "entry_points.txt").write_text("[facs_engine]\nevil = evil_plugin\n")
+    return folder
+
+
+def _run(args, cwd, marker, **env):
+    """``python *args`` (or the command ``args`` when it starts with a path) in ``cwd``, no PYTHONPATH unless given."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"} | {"FACS_TEST_MARKER": str(marker), **env}
+    argv = args if os.path.isabs(args[0]) else [sys.executable, *args]
+    return subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("args", [
+    ["-m", "facs_engine", "backends"],
+    ["-c", "from facs_engine.plugins import Plugins; print(*sorted(Plugins().backends()))"],
+    # the API under another module's `python -m` (pytest's, say): the folder's path first on sys.path
+    ["-c", "import os, sys; sys.path[0] = os.getcwd(); from facs_engine.plugins import Plugins; print(*Plugins().backends())"],
+])  # fmt: skip
+def test_no_entry_point_comes_from_the_current_folder(tmp_path, args):
+    cwd = _fake_distribution(tmp_path / "cwd")
+    r = _run(args, cwd, tmp_path / "marker")
+    assert r.returncode == 0, r.stderr
+    assert "obj" in r.stdout and "evil" not in r.stdout
+    assert not (tmp_path / "marker").exists()
+
+
+def test_the_same_distribution_installed_elsewhere_is_loaded(tmp_path):
+    # The control: the fake distribution is a working plugin when it lies on the path, not in the cwd.
+    site = _fake_distribution(tmp_path / "site")
+    (tmp_path / "cwd").mkdir()
+    r = _run(["-m", "facs_engine", "backends"], tmp_path / "cwd", tmp_path / "marker", PYTHONPATH=str(site))
+    assert r.returncode == 0, r.stderr
+    assert "evil" in r.stdout and "entry point evil = evil_plugin (evil-plugin 1.0)" in r.stdout
+    assert (tmp_path / "marker").exists()
+
+
+@pytest.mark.parametrize("how", ["python -c", "console script"])
+def test_a_folder_on_the_path_counts_also_as_the_current_folder(tmp_path, how):
+    # Only the entry the interpreter adds for the current folder is skipped, not a folder the user put
+    # on the path (PYTHONPATH here; site-packages would be the same) that the command happens to run in.
+    import sys
+    from pathlib import Path
+
+    site = _fake_distribution(tmp_path / "site")
+    script = Path(sys.executable).with_name("facs-engine")
+    if how == "console script" and not script.is_file():
+        pytest.skip("no facs-engine console script beside this interpreter")
+    args = [str(script), "backends"] if how == "console script" else ["-c", "from facs_engine.cli import main; main(['backends'])"]
+    r = _run(args, site, tmp_path / "marker", PYTHONPATH=str(site))
+    assert r.returncode == 0, r.stderr
+    assert "evil" in r.stdout
+
+
+def test_python_dash_m_imports_no_module_from_the_current_folder(tmp_path):
+    # A package in the cwd named like one the command imports must not shadow the installed one.
+    cwd = tmp_path / "cwd"
+    (cwd / "facs_engine_plugins").mkdir(parents=True)
+    (cwd / "facs_engine_plugins" / "__init__.py").write_text(EVIL_PLUGIN)
+    shadowed = _run(["-c", "import facs_engine_plugins"], cwd, tmp_path / "marker")
+    assert shadowed.returncode == 0 and (tmp_path / "marker").exists()  # what -m would do too, unfixed
+    (tmp_path / "marker").unlink()
+    r = _run(["-m", "facs_engine", "backends"], cwd, tmp_path / "marker")
+    assert r.returncode == 0, r.stderr
+    assert "from entry point obj = facs_engine_plugins.hooks.obj" in r.stdout
+    assert not (tmp_path / "marker").exists()
