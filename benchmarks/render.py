@@ -19,6 +19,11 @@ Every figure is the best of several runs (``gl`` and ``floor`` alternate, so loa
   normals, GL, encoding, files), start-up excluded (printed apart); ratio: its ms/frame / floor;
 * deform and normals: the CPU stages, for reference.
 
+``--appearance``: instead, what the colour map and the wrinkles cost (plugins/gl/skin_maps.py), in one
+process, the variants alternated: gl ms/frame of renderers without maps, with the colour map alone,
+with the smile's wrinkles (AU6's, AU12's), and with every region at weight 1 (the worst case); and the
+``headless`` back end end to end with ``appearance=false`` and ``true``; ratios to the plain one.
+
 ``--threads 1,2`` reruns everything in a child process per count N with ``LP_NUM_THREADS=N``
 (llvmpipe's rasteriser threads) and N PNG encoder threads, and prints one table per count.
 """
@@ -96,13 +101,14 @@ in vec3 v; out vec4 f; void main() { f = vec4(fract(v), 1.0); }""",
             obj.release()
 
 
-def end_to_end(rig, lib, states, size, aa: str, args, mp4: bool) -> tuple[float, float]:
+def end_to_end(rig, lib, states, size, aa: str, args, mp4: bool, appearance: bool = True) -> tuple[float, float]:
     """(ms per frame after start-up, start-up s) of the headless back end writing PNGs (or an MP4)."""
     from facs_engine.scheduler import Scheduler
     from facs_engine_plugins.headless import Headless
 
     w, h = size
-    opts = {"width": w, "height": h, "aa": aa, "gl": args.gl, "png": not mp4, "mp4": mp4, "threads": args.encode_threads}
+    opts = {"width": w, "height": h, "aa": aa, "gl": args.gl, "png": not mp4, "mp4": mp4, "threads": args.encode_threads,
+            "appearance": appearance}
     with tempfile.TemporaryDirectory(prefix="facs-bench-") as tmp:
         scheduler = Scheduler(rig, lib)
         info = scheduler.info("bench", 24.0, len(states))
@@ -159,6 +165,51 @@ def bench(label, rig, lib, states, size, aa, args) -> dict:
     return row
 
 
+def appearance_cost(rig, lib, states, size, aa: str, args, rounds: int = 4) -> None:
+    """Print gl and end-to-end ms/frame without and with the appearance maps (alternated, best kept)."""
+    from facs_engine_plugins.gl.scene import SceneRenderer
+    from facs_engine_plugins.gl.skin_maps import SkinMaps
+
+    w, h = size
+    maps = SkinMaps.from_rig(rig)
+    poses = [rig.pose(s).vertices for s in states]
+    every = np.ones((len(maps.baked.atlas.regions), 2), np.float32)
+    kinds = {"plain": None, "colour map": {}, "smile wrinkles": None, "all wrinkles": every}
+    rs = {k: SceneRenderer(rig.mesh, width=w, height=h, aa=aa, creases=rig.face.lattice.creases, gl=args.gl,
+                           maps=maps, appearance=k != "plain") for k in kinds}
+    out = np.empty((h, w, 3), dtype=np.uint8)
+
+    def frames(k):
+        r = rs[k]
+
+        def go():
+            for v, st in zip(poses, states):
+                r.set_vertices(v)
+                if k == "all wrinkles":
+                    r.set_wrinkle_weights(every)
+                else:
+                    r.set_intensities(st if k == "smile wrinkles" else {})
+                r.render()
+                r.read(out)
+        return go
+
+    best = {k: float("inf") for k in kinds}
+    e2e = {False: float("inf"), True: float("inf")}
+    try:
+        for _ in range(rounds):
+            for k in kinds:
+                best[k] = min(best[k], best_ms(frames(k), 1) / len(poses))
+            for app in (False, True):
+                e2e[app] = min(e2e[app], end_to_end(rig, lib, states, size, aa, args, mp4=False, appearance=app)[0])
+    finally:
+        for r in rs.values():
+            r.release()
+    for k, ms in best.items():
+        print(f"{w}x{h} {aa:5s} gl  {k:15s} {ms:7.2f} ms/frame  x{ms / best['plain']:.3f}", flush=True)
+    for app, ms in e2e.items():
+        print(f"{w}x{h} {aa:5s} e2e appearance={str(app).lower():5s} {ms:7.2f} ms/frame  x{ms / e2e[False]:.3f}", flush=True)
+
+
 def run(args) -> None:
     from facs_engine.api import load_library, load_rig, resolve_target
     from facs_engine_plugins.gl.context import create_context
@@ -169,6 +220,14 @@ def run(args) -> None:
     smile = list(target.states)  # each frame's AU intensities
     states = (smile * (args.frames // max(len(smile), 1) + 1))[: args.frames]
     sizes = [tuple(int(x) for x in s.split("x")) for s in args.sizes.split(",")]
+    if args.appearance:
+        print(f"# {platform.machine()} {os.cpu_count()} cpus, load {os.getloadavg()[0]:.2f} (1 min) at the start, {args.frames} frames "
+              "of the smile, best of 4 alternated rounds")
+        for size in sizes:
+            for aa in args.aa.split(","):
+                appearance_cost(rig, lib, states, size, aa, args)
+        print(f"# load {os.getloadavg()[0]:.2f} (1 min) at the end")
+        return
     meshes = [("default", rig)]
     if not args.skip_big:
         meshes.append((f"refined x{args.levels}", refined_rig(lib, args.levels)))
@@ -209,6 +268,7 @@ def main() -> None:
     ap.add_argument("--levels", type=int, default=2)
     ap.add_argument("--mp4", action="store_true", help="also time the MP4 (H.264) output end to end")
     ap.add_argument("--skip-big", action="store_true", help="only the default face")
+    ap.add_argument("--appearance", action="store_true", help="the colour map's and wrinkles' cost instead")
     ap.add_argument("--threads", default="", help="comma-separated thread counts, one child run each (e.g. 1,2)")
     ap.add_argument("--encode-threads", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args()

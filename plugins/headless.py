@@ -206,6 +206,7 @@ class Headless(Backend):
 
     def start(self, info: SequenceInfo) -> None:
         from .gl.scene import SceneRenderer
+        from .gl.skin_maps import SkinMaps
 
         o = self.options
         if not (o.png or o.mp4):
@@ -218,7 +219,8 @@ class Headless(Backend):
         # From here on ``finish`` releases whatever was made, also when a later step fails.
         self._started = True
         # GL first: without a context nothing is written, not even the folder.
-        self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl)
+        maps = SkinMaps.from_rig(info.rig) if o.appearance and info.rig is not None else None
+        self.renderer = SceneRenderer(info.mesh, o.render_settings(), creases=info.creases, gl=o.gl, maps=maps)
         self.out.mkdir(parents=True, exist_ok=True)
         # The truth before anything else: an earlier manifest must not vouch for this run's files,
         # and temp files of killed runs (frames, the MP4, the manifest) go.
@@ -243,6 +245,7 @@ class Headless(Backend):
         normals = r.vertex_normals(frame.vertices)  # while GL finishes frame N-1
         self._collect()
         r.set_vertices(frame.vertices, normals)
+        r.set_intensities(frame.intensities)
         r.submit()
         self._in_flight = frame.index
 

@@ -101,6 +101,7 @@ def view_command(args) -> int:
     v = Viewer.open(
         args.target, library=lib, face=face, fps=args.fps, width=args.width, height=args.height,
         panel=not args.no_panel, camera=args.camera, playing=not args.paused, shading=args.shading,
+        lighting=args.lighting,
         screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
     if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)

@@ -32,6 +32,7 @@ def register_commands(subparsers):
     p.add_argument("--height", type=int, default=760)
     p.add_argument("--camera", choices=["front", "top", "side", "perspective", "four"], default="front")
     p.add_argument("--shading", choices=["gouraud", "phong"], default="gouraud")
+    p.add_argument("--lighting", default="default", metavar="PRESET", help="lighting preset (default, lab, studio) or a preset .yaml file")
     p.add_argument("--no-panel", action="store_true", help="hide the AU panel")
     p.add_argument("--paused", action="store_true", help="start paused")
     p.add_argument("--frames", type=int, metavar="N", help="close by itself after N drawn frames (scripting)")

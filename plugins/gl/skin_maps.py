@@ -1,0 +1,211 @@
+"""The face's appearance maps for the renderer: the baked colour map, the wrinkle atlas, and the
+per-frame wrinkle weights (docs/appearance.md, "Integration").
+
+:class:`SkinMaps` is the CPU side, made once per rig (baking takes about a second; it is cached per
+rig): the textures, the skin's per-vertex (s, t, side), and the driver that turns a frame's AU
+intensities into region weights. :meth:`SkinMaps.active` gives the shader's per-frame arrays for the
+regions with a non-zero weight (a neutral frame has none). :class:`SkinTextures` is the GL side.
+No GL import here: the context's objects are made by the caller's ``ctx``.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from facs_engine.appearance import BakedAppearance, WrinkleDriver, bake_appearance
+from facs_engine.uv import skin_side, skin_uv
+
+from .color import srgb_to_linear
+
+#: Regions the shader sums per fragment at most (``MAX_ACTIVE`` in shaders/appearance.glsl).
+MAX_ACTIVE = 16
+
+
+def linear_rgba(image: np.ndarray) -> np.ndarray:
+    """(H, W, 4) uint8 sRGB (alpha linear) -> (H, W, 4) float16 linear light."""
+    c = np.asarray(image, dtype=np.float32) / 255.0
+    c[..., :3] = srgb_to_linear(c[..., :3])
+    return np.ascontiguousarray(c, dtype=np.float16)
+
+
+_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+@dataclass(frozen=True)
+class ActiveRegions:
+    """The shader's per-frame wrinkle uniforms: ``count`` regions, arrays padded to MAX_ACTIVE."""
+
+    count: int
+    regions: tuple[int, ...]  # their indices in the atlas
+    weight_l: np.ndarray  # (MAX_ACTIVE,) float32
+    weight_r: np.ndarray  # (MAX_ACTIVE,) float32
+    skin_rect: np.ndarray  # (MAX_ACTIVE, 4) float32, s0 t0 s1 t1
+    atlas_rect: np.ndarray  # (MAX_ACTIVE, 4) float32
+
+
+NO_REGIONS = ActiveRegions(
+    0, (), np.zeros(MAX_ACTIVE, np.float32), np.zeros(MAX_ACTIVE, np.float32),
+    np.zeros((MAX_ACTIVE, 4), np.float32), np.zeros((MAX_ACTIVE, 4), np.float32),
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SkinMaps:
+    """A face's maps and wrinkle driver.
+
+    baked : the colour map and wrinkle atlas; attributes : (V, 3) float32 per mesh vertex
+    (s, t, side) for the skin vertices (``skin_uv``, ``skin_side``), zeros for eyes and teeth;
+    driver : AU intensities -> (2R,) channel weights (``region.L``, ``region.R``);
+    region_triangles : per region, the (T_k,) int32 skin triangles whose (s, t) box meets its tile:
+    the only triangles its wrinkles can change (the renderer draws just those with the wrinkle shader);
+    texels_per_cm : the colour map's resolution on the rest skin (median over the skin's triangles).
+    """
+
+    baked: BakedAppearance
+    attributes: np.ndarray
+    driver: WrinkleDriver
+    region_triangles: tuple[np.ndarray, ...]
+    texels_per_cm: float
+
+    def color_lod(self, pixels_per_cm: float) -> float:
+        """The colour map's mip level for a view that shows ``pixels_per_cm`` image pixels per cm."""
+        return float(max(0.0, np.log2(self.texels_per_cm / max(pixels_per_cm, 1e-6))))
+
+    @classmethod
+    def from_rig(cls, rig) -> "SkinMaps | None":
+        """The maps of ``rig.face`` (None when the face has no ``appearance:`` section); cached per rig."""
+        if rig.face.appearance is None:
+            return None
+        maps = _CACHE.get(rig)
+        if maps is None:
+            mesh = rig.mesh
+            attrs = np.zeros((mesh.rest.shape[0], 3), dtype=np.float32)
+            uv = skin_uv(mesh)
+            attrs[: len(uv), :2] = uv
+            attrs[: len(uv), 2] = skin_side(mesh)
+            baked = bake_appearance(rig.face, mesh)
+            driver = WrinkleDriver.compile(rig.face.appearance, rig.action_units)
+            skin = _skin_triangles(mesh)
+            tpc = _texels_per_cm(mesh, skin, attrs[:, :2], baked.color.shape[:2])
+            # |grad s|, |grad t| on the skin, 1/cm: turn the atlas's dh/ds, dh/dt (cm) into slopes
+            per_cm = (tpc / baked.color.shape[1], tpc / baked.color.shape[0])
+            tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas, per_cm)
+            maps = cls(baked, attrs, driver, tris, tpc)
+            _CACHE[rig] = maps
+        return maps
+
+    def weights(self, intensities: dict) -> np.ndarray:
+        """(R, 2) float32 [L, R] weight of every region for a frame's AU intensities."""
+        return self.driver.weights(intensities).reshape(-1, 2)
+
+    def triangles(self, active: ActiveRegions) -> np.ndarray:
+        """(T,) int32 sorted skin triangles that the ``active`` regions can change."""
+        if not active.count:
+            return np.zeros(0, np.int32)
+        return np.unique(np.concatenate([self.region_triangles[k] for k in active.regions])).astype(np.int32)
+
+    def active(self, weights: np.ndarray) -> ActiveRegions:
+        """The shader arrays for (R, 2) region weights: the regions with a non-zero weight on a side
+        (the first MAX_ACTIVE of them) and a tile."""
+        atlas = self.baked.atlas
+        w = np.asarray(weights, dtype=np.float32).reshape(-1, 2)
+        has_tile = atlas.skin_rect[:, 2] > atlas.skin_rect[:, 0]
+        idx = np.flatnonzero(w.any(axis=1) & has_tile)[:MAX_ACTIVE]
+        if not len(idx):
+            return NO_REGIONS
+        n = len(idx)
+        wl, wr = np.zeros(MAX_ACTIVE, np.float32), np.zeros(MAX_ACTIVE, np.float32)
+        sr, ar = np.zeros((MAX_ACTIVE, 4), np.float32), np.zeros((MAX_ACTIVE, 4), np.float32)
+        wl[:n], wr[:n] = w[idx, 0], w[idx, 1]
+        sr[:n], ar[:n] = atlas.skin_rect[idx], atlas.atlas_rect[idx]
+        return ActiveRegions(n, tuple(int(k) for k in idx), wl, wr, sr, ar)
+
+
+def _skin_triangles(mesh) -> np.ndarray:
+    """(T,) bool: the triangles of the skin parts."""
+    skin = np.zeros(len(mesh.triangles), dtype=bool)
+    for part in mesh.parts:
+        if part.group == "skin":
+            skin[part.triangles[0] : part.triangles[1]] = True
+    return skin
+
+
+def _texels_per_cm(mesh, skin: np.ndarray, st: np.ndarray, shape: tuple[int, int]) -> float:
+    """Median over the skin's rest triangles of sqrt(texel area / surface area)."""
+    h, w = shape
+    t = mesh.triangles[skin]
+    p = np.asarray(mesh.rest, dtype=np.float64)[t]
+    area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
+    q = st[t].astype(np.float64) * (w, h)
+    d1, d2 = q[:, 1] - q[:, 0], q[:, 2] - q[:, 0]
+    tex = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    ok = (area > 1e-9) & (tex > 0)
+    return float(np.sqrt(np.median(tex[ok] / area[ok]))) if ok.any() else 1.0
+
+
+#: A texel whose slope + darkening (at weight 1) is below this shows no wrinkle: it would change a
+#: pixel by under a tenth of an 8-bit level (1/255 = 4e-3 of full scale).
+DETAIL_EPS = 4e-4
+
+
+def _region_triangles(
+    triangles: np.ndarray, skin: np.ndarray, st: np.ndarray, atlas, per_cm: tuple[float, float]
+) -> tuple[np.ndarray, ...]:
+    """Per region, the skin triangles whose (s, t) bounding box holds a texel of the region's tile with
+    detail (a summed-area table of the tile's non-zero texels; one texel of margin for filtering)."""
+    corners = st[triangles].astype(np.float64)
+    lo, hi = corners.min(axis=1), corners.max(axis=1)
+    H, W = atlas.texels.shape[:2]
+    out = []
+    for (s0, t0, s1, t1), (a0, b0, a1, b1) in zip(atlas.skin_rect, atlas.atlas_rect):
+        meets = skin & (s1 > s0) & (lo[:, 0] <= s1) & (hi[:, 0] >= s0) & (lo[:, 1] <= t1) & (hi[:, 1] >= t0)
+        idx = np.flatnonzero(meets)
+        if len(idx):
+            x0, x1 = int(round(a0 * W)), int(round(a1 * W))
+            y0, y1 = int(round(b0 * H)), int(round(b1 * H))
+            tile = atlas.texels[y0:y1, x0:x1, :3]
+            detail = np.abs(tile[..., 0]) * per_cm[0] + np.abs(tile[..., 1]) * per_cm[1] + np.abs(tile[..., 2])
+            busy = (detail > DETAIL_EPS).astype(np.int64)
+            sat = np.zeros((busy.shape[0] + 1, busy.shape[1] + 1), np.int64)
+            sat[1:, 1:] = busy.cumsum(0).cumsum(1)
+            tw, th = busy.shape[1], busy.shape[0]
+            # the triangle's box in tile texels, one texel wider each side
+            cx0 = np.clip(np.floor((lo[idx, 0] - s0) / (s1 - s0) * tw) - 1, 0, tw).astype(int)
+            cx1 = np.clip(np.ceil((hi[idx, 0] - s0) / (s1 - s0) * tw) + 1, 0, tw).astype(int)
+            cy0 = np.clip(np.floor((lo[idx, 1] - t0) / (t1 - t0) * th) - 1, 0, th).astype(int)
+            cy1 = np.clip(np.ceil((hi[idx, 1] - t0) / (t1 - t0) * th) + 1, 0, th).astype(int)
+            count = sat[cy1, cx1] - sat[cy0, cx1] - sat[cy1, cx0] + sat[cy0, cx0]
+            idx = idx[count > 0]
+        out.append(idx.astype(np.int32))
+    return tuple(out)
+
+
+class SkinTextures:
+    """The colour map (decoded to linear light once, RGBA16F, mipmapped) and the wrinkle atlas (RGBA16F)
+    in a moderngl context. Linear half floats, not sRGB8: llvmpipe's sRGB decode per fetch cost the
+    frame x1.24 against x1.07 (measured at 640x480, load 6)."""
+
+    def __init__(self, ctx, maps: SkinMaps):
+        color = linear_rgba(maps.baked.color)
+        h, w = color.shape[:2]
+        # Image order, row 0 first: GL's first row is t = 0, the skin_uv convention (upload as is).
+        self.color = ctx.texture((w, h), 4, color.tobytes(), dtype="f2")
+        self.color.repeat_x = self.color.repeat_y = False
+        self.color.build_mipmaps()
+        self.color.filter = (ctx.LINEAR_MIPMAP_NEAREST, ctx.LINEAR)  # one bilinear fetch at the view's level
+        texels = np.ascontiguousarray(maps.baked.atlas.texels, dtype=np.float16)
+        ah, aw = texels.shape[:2]
+        self.wrinkles = ctx.texture((aw, ah), 4, texels.tobytes(), dtype="f2")
+        self.wrinkles.repeat_x = self.wrinkles.repeat_y = False
+        self.wrinkles.filter = (ctx.LINEAR, ctx.LINEAR)
+
+    def use(self, color_unit: int, wrinkle_unit: int) -> None:
+        self.color.use(color_unit)
+        self.wrinkles.use(wrinkle_unit)
+
+    def release(self) -> None:
+        self.color.release()
+        self.wrinkles.release()
