@@ -216,3 +216,19 @@ def test_cycles_are_reported_once(tmp_path):
     with pytest.raises(DataError) as info:
         Library.load([tmp_path])
     assert str(info.value).count("reference cycle") == 1
+
+
+@pytest.mark.parametrize("text", [
+    "schema_version: 1\nau: 12\nname: x\ndescription: &x [1]\nname2: &x [2]\n",  # a reused anchor: YAML allows it
+    "schema_version: 1\nau: 12\nname: !!omap x\n",  # ruamel trips on !!omap over a scalar
+    "schema_version: 1\nau: 12\nname: !!set x\n",
+])
+def test_odd_yaml_is_refused_or_accepted_without_warnings(text):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            validate(parse_document(text, "f.yaml"), ActionUnit)
+        except DataError as exc:
+            assert str(exc).startswith("f.yaml:")

@@ -50,8 +50,8 @@ class Document:
         took (the two disagree on a few corner cases, e.g. tabs inside keys): positions are then 1:1."""
         if self._tree is None:
             try:
-                self._tree = YAML(typ="rt").load(self.text if self._tree_text is None else self._tree_text)
-            except (YAMLError, RecursionError, ValueError, TypeError):
+                self._tree = _load(YAML(typ="rt"), self.text if self._tree_text is None else self._tree_text)
+            except Exception:  # positions are a nicety: never let finding them fail the report
                 self._tree = CommentedMap()
         return self._tree
 
@@ -179,10 +179,10 @@ def parse_document(text: str, path: str | Path = "<string>", arrays: Iterable[tu
         if doc is not None:
             return doc
     try:
-        data = _fast_yaml().load(text)
+        data = _load(_fast_yaml(), text)
     except RecursionError:
         raise DataError.single(path, f"nesting too deep to parse {how_to_raise('depth', limits().depth)}") from None
-    except (YAMLError, ValueError, TypeError):
+    except Exception:  # anything the fast parser refuses (or trips on): the round-trip parser reports it
         data = None  # re-parse below with the round-trip parser, whose message and position we report
     else:
         doc = Document(Path(path), data, text)
@@ -190,7 +190,7 @@ def parse_document(text: str, path: str | Path = "<string>", arrays: Iterable[tu
         return doc
     yaml = YAML(typ="rt")
     try:
-        tree = yaml.load(text)
+        tree = _load(yaml, text)
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -202,8 +202,8 @@ def parse_document(text: str, path: str | Path = "<string>", arrays: Iterable[tu
         if "unhashable" in str(exc):  # YAML's complex keys: `[1, 2]: x`, `{a: 1}: x`
             raise DataError.single(path, "a key must be a plain name or number, not a list or a map") from None
         raise DataError.single(path, f"invalid YAML: {exc}") from None
-    except (YAMLError, ValueError) as exc:
-        raise DataError.single(path, f"invalid YAML: {exc}") from None
+    except Exception as exc:  # the YAML library's own failures on odd input (e.g. !!omap on a scalar)
+        raise DataError.single(path, f"invalid YAML: {type(exc).__name__}: {exc}".rstrip(": ")) from None
     doc = Document(Path(path), None, text, tree)
     _check_structure(doc, tree)
     doc.data = plain(tree)
@@ -219,8 +219,8 @@ def _parse_with_blocks(text: str, path: Path, arrays: set[tuple[str, ...]]) -> D
     if not found:
         return None
     try:
-        data = _fast_yaml().load(stub)
-    except (YAMLError, ValueError, TypeError, RecursionError):
+        data = _load(_fast_yaml(), stub)
+    except Exception:
         return None  # the full parse reports it
     placed = _put_blocks(data, found, arrays)
     if placed is None:
@@ -237,8 +237,12 @@ def _put_blocks(data: Any, found: dict[str, "PointBlock"], arrays: set[tuple[str
 
     placed: dict[tuple, PointBlock] = {}
     stack: list[tuple[Any, tuple]] = [(data, ())]
+    budget = 200_000  # aliases can make the structure huge or endless: then the full parse refuses it
     while stack:
         node, loc = stack.pop()
+        budget -= 1
+        if budget < 0 or len(loc) > limits().depth:
+            return None
         items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
         for k, v in items:
             if isinstance(v, (dict, list)):
@@ -329,6 +333,16 @@ def _kind(value: Any) -> str:
     if isinstance(value, dict):
         return "a map"
     return type(value).__name__
+
+
+def _load(yaml: YAML, text: str) -> Any:
+    """``yaml.load(text)`` with the parser's warnings (a reused anchor, YAML 1.1 quirks) kept from the
+    user: YAML allows what they warn of, and the data's own checks follow."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return yaml.load(text)
 
 
 def _fast_yaml() -> YAML:

@@ -60,7 +60,7 @@ class Context:
 
 
 def load_beside(ctx: Context, path: Path) -> Library:
-    """The shipped library with ``path`` added as a user's file (what ``validate`` checks)."""
+    """The shipped library with ``path`` added as a user's file, checked as ``validate`` checks it."""
     b = ctx.base
     lib = dataclasses.replace(
         b, faces=dict(b.faces), aus=dict(b.aus), expressions=dict(b.expressions), timelines=dict(b.timelines),
@@ -72,6 +72,8 @@ def load_beside(ctx: Context, path: Path) -> Library:
     except DataError as exc:
         problems.extend(exc.problems)
     problems.extend(lib.check(ctx.kinds))
+    if not problems:  # what ``validate`` does next: compile every face as render would
+        problems.extend(lib.compile_problems(ctx.kinds))
     if problems:
         raise DataError(problems)
     return lib
