@@ -45,9 +45,14 @@ def test_unwritable_places_are_refused_for_an_unprivileged_user():
         "from facs_engine.plugins import default_plugins; default_plugins().backends()\n"
         "from facs_engine.library import load_library; from facs_engine.rig import load_rig; load_rig(library=load_library())\n"
         "os.setgid(65534); os.setuid(65534)\n"
+        "from facs_engine.library import shipped_library_path\n"
+        "if not os.access(shipped_library_path(), os.R_OK | os.X_OK): sys.exit(77)  # checkout unreadable to nobody\n"
         f"sys.exit(main(['render', 'AU12', '--out', {str(ro / 'x')!r}, '--quiet']))"
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    if r.returncode == 77:
+        shutil.rmtree(base)
+        pytest.skip("the checkout is not readable by the unprivileged user (e.g. under /root)")
     assert r.returncode == 2, r.stderr
     assert "permission denied" in r.stderr and "Traceback" not in r.stderr
     code = code.replace(str(ro / "x"), "/")
