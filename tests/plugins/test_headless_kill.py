@@ -8,7 +8,6 @@ into place at the end), and a manifest that says ``complete: true`` lists exactl
 from __future__ import annotations
 
 import json
-import random
 import subprocess
 import sys
 import time
@@ -17,6 +16,9 @@ from pathlib import Path
 import pytest
 
 from facs_engine.atomic import is_temp_name
+
+sys.path.insert(0, str(Path(__file__).parent))
+from kill_trials import kill_trials  # noqa: E402
 
 pytestmark = [pytest.mark.slow, pytest.mark.gl]
 
@@ -60,19 +62,7 @@ def test_kill_minus_9_at_random_moments(tmp_path):
     span = time.perf_counter() - t0
     assert proc.wait(timeout=120) == 0
     assert check_folder(out)["complete"]
-    rng = random.Random(7)
-    outcomes = {"killed": 0, "finished": 0, "temp files seen": 0, "complete after kill": 0}
-    for trial in range(TRIALS):
-        count = 40 if trial % 2 else 28
-        proc = start(out, f"run-{trial}", count, trial + 1)
-        time.sleep(rng.uniform(0, span * 1.1))
-        proc.kill()
-        rc = proc.wait(timeout=60)
-        outcomes["finished" if rc == 0 else "killed"] += 1
-        outcomes["temp files seen"] += sum(1 for p in out.iterdir() if is_temp_name(p.name))
-        m = check_folder(out)
-        outcomes["complete after kill"] += bool(m["complete"] and rc != 0)
-    assert outcomes["killed"] - outcomes["complete after kill"] >= TRIALS // 2, outcomes
+    outcomes = kill_trials(out, start, check_folder, span, TRIALS, (28, 40), 7)
     proc = start(out, "last", 28, 99)
     assert proc.stdout.readline().strip() == "done"
     assert proc.wait(timeout=120) == 0

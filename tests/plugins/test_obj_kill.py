@@ -11,7 +11,6 @@ uninterrupted run leaves no temp file and a complete manifest.
 from __future__ import annotations
 
 import json
-import random
 import subprocess
 import sys
 import time
@@ -26,6 +25,7 @@ from facs_engine.formats.pc2 import read_pc2
 from facs_engine.models.face import FaceRig
 
 from conftest import tiny_face_dict
+from kill_trials import kill_trials
 
 pytestmark = pytest.mark.slow
 
@@ -74,22 +74,7 @@ def test_kill_minus_9_at_random_moments(tmp_path):
     assert proc.wait(timeout=120) == 0
     assert check_folder(out, nv, nt)["complete"]
 
-    rng = random.Random(12)
-    outcomes = {"killed": 0, "finished": 0, "temp files seen": 0, "complete after kill": 0}
-    for trial in range(TRIALS):
-        count = 30 if trial % 2 else 22
-        proc = start(out, f"run-{trial}", count, trial + 1)
-        time.sleep(rng.uniform(0, span * 1.1))
-        proc.kill()
-        rc = proc.wait(timeout=60)
-        outcomes["finished" if rc == 0 else "killed"] += 1
-        outcomes["temp files seen"] += sum(1 for p in out.iterdir() if is_temp_name(p.name))
-        m = check_folder(out, nv, nt)
-        # complete: this run finished writing (the kill came later), or it was killed before its
-        # start touched the folder, which still holds the last complete run (check_folder checked the files).
-        outcomes["complete after kill"] += bool(m["complete"] and rc != 0)
-    # Most kills must land mid-run, or the test would prove little.
-    assert outcomes["killed"] - outcomes["complete after kill"] >= TRIALS // 2, outcomes
+    outcomes = kill_trials(out, start, lambda o: check_folder(o, nv, nt), span, TRIALS, (22, 30), 12)
 
     proc = start(out, "last", 22, 99)
     assert proc.wait(timeout=120) == 0
