@@ -104,8 +104,11 @@ def view_command(args) -> int:
         lighting=args.lighting,
         screenshot_dir=args.screenshot_dir,
     )  # fmt: skip
+    run = None
     if args.listen:  # live input drives the AU sliders (facs_engine.capture.live)
         from facs_engine.capture.live import follow
 
-        v.run = lambda max_frames=None: follow(v, args.listen, max_frames=max_frames)  # type: ignore[method-assign]
-    return run_and_close(v, args.frames, args.screenshot)
+        def run(max_frames=None):
+            follow(v, args.listen, max_frames=max_frames)
+
+    return run_and_close(v, args.frames, args.screenshot, run)

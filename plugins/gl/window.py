@@ -145,11 +145,12 @@ def _terminate_at_exit(glfw) -> None:
         _TERMINATE_REGISTERED = True
 
 
-def run_and_close(app, frames: int | None, screenshot: str | None) -> int:
+def run_and_close(app, frames: int | None, screenshot: str | None, run=None) -> int:
     """The ``view`` and ``edit`` commands' loop: run ``app`` (a viewer or an editor) until its window
-    closes or ``frames`` were drawn, write the window to ``screenshot`` (a PNG) if given, close it."""
+    closes or ``frames`` were drawn, write the window to ``screenshot`` (a PNG) if given, close it.
+    ``run(max_frames=...)`` replaces ``app.run`` as the loop (live input drives the viewer its own way)."""
     try:
-        app.run(max_frames=frames)
+        (run or app.run)(max_frames=frames)
         if screenshot:
             app.screenshot("window", path=screenshot)
             print(screenshot)
