@@ -213,11 +213,11 @@ class SceneRenderer:
         self.mesh_triangles = np.ascontiguousarray(mesh.triangles, dtype=np.int32)
 
         self.glc.make_current()
-        # The wrinkle shader is a program of its own, drawn only on the triangles the frame's active
-        # regions can change: llvmpipe pays for its code on every fragment, even where it is skipped.
-        enc = int(self.encoded)
-        self.prog = {name: shaders.program(ctx, name, ENCODE=enc, WRINKLES=0) for name in SHADINGS}
-        self.prog_wrinkled = {name: shaders.program(ctx, name, ENCODE=enc, WRINKLES=1) for name in SHADINGS} if self.maps else {}
+        # The wrinkle shaders are programs of their own (made on first use, one per shading and number
+        # of regions summed), drawn only on the triangles the frame's active regions can change:
+        # llvmpipe pays for their code on every fragment, even where it is skipped.
+        self.prog = {name: shaders.program(ctx, name, ENCODE=int(self.encoded), WRINKLES=0) for name in SHADINGS}
+        self._wrinkle_programs: dict[tuple[str, int], tuple] = {}  # (shading, regions) -> (program, vao)
         self.prog_flat = shaders.program(ctx, "flat")
         # The final pass, offscreen (flipped, for a top-row-first readback) and into a window.
         if self.encoded and s.aa == "fxaa":
@@ -236,15 +236,13 @@ class SceneRenderer:
         # Skin (s, t, side) per vertex, static; zeros off the skin and for a face without maps.
         st = self.maps.attributes if self.maps is not None else np.zeros((V, 3), np.float32)
         self.vbo_st = ctx.buffer(np.ascontiguousarray(st, dtype=np.float32).tobytes())
-        attrs = [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm"), (self.vbo_st, "3f", "in_st")]
-
-        def vao(prog, ibo):
-            return ctx.vertex_array(prog, attrs, index_buffer=ibo, index_element_size=4)
-
-        self.vao = {name: vao(prog, self.ibo) for name, prog in self.prog.items()}
-        self.vao_split: dict[str, tuple] = {}
+        self._attrs = [(self.vbo_pos, "3f", "in_pos"), (self.vbo_nrm, "4f", "in_nrm"), (self.vbo_st, "3f", "in_st")]
+        self.vao = {name: self._vao(prog, self.ibo) for name, prog in self.prog.items()}
+        self.vao_rest: dict[str, object] = {}
         self._mapped_tris = np.zeros(0, np.int32)
         self._split: tuple[int, int] | None = None  # index counts (rest, wrinkled) while regions are active
+        self._groups: list[tuple[int, int, np.ndarray]] = []  # the wrinkled triangles' draws (SkinMaps.groups)
+        self._group_bytes: list[tuple[bytes, bytes]] = []  # per group: its u_skin_map, u_atlas_rect
         if self.maps is not None:
             self._textures = SkinTextures(ctx, self.maps)
             self._mapped_tris = np.concatenate(
@@ -253,10 +251,10 @@ class SceneRenderer:
             size = max(len(self._mapped_tris), 1) * 12
             self.ibo_rest = ctx.buffer(reserve=size, dynamic=True)
             self.ibo_wrinkled = ctx.buffer(reserve=size, dynamic=True)
-            self.vao_split = {
-                name: (vao(self.prog[name], self.ibo_rest), vao(self.prog_wrinkled[name], self.ibo_wrinkled)) for name in SHADINGS
-            }
-        for prog in (*self.prog.values(), *self.prog_wrinkled.values()):
+            # The Gouraud wrinkle program's per-vertex frame (skin_tangents.py), written while regions are active.
+            self.vbo_tan = ctx.buffer(reserve=V * 24, dynamic=True)
+            self.vao_rest = {name: self._vao(self.prog[name], self.ibo_rest) for name in SHADINGS}
+        for prog in self.prog.values():
             self._set_lighting(prog)
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
         self.vao_final = ctx.vertex_array(self.prog_final, []) if self.prog_final is not None else None
@@ -268,6 +266,7 @@ class SceneRenderer:
         self._nrm = np.zeros((V, 4), dtype=np.float32)
         self._nrm_next = np.zeros((V, 3), dtype=np.float32)  # this frame's normals, before the upload
         self._have = False
+        self._tangents_stale = True  # vbo_tan is not of the current vertices
         if s.occlusion * self.lighting.occlusion > 0:
             ao = ambient_occlusion(ctx, self.ibo, rest, self.normals(rest), mesh.triangles, self.framing.lo, self.framing.hi)
         else:
@@ -275,6 +274,19 @@ class SceneRenderer:
         self._nrm[:, 3] = with_floors(ao, mesh.parts, self.lighting.occlusion_floor or None)
         self.set_vertices(rest)
         self.timings = Timings()
+
+    def _vao(self, prog, ibo, extra=()):
+        return self.ctx.vertex_array(prog, [*self._attrs, *extra], index_buffer=ibo, index_element_size=4)
+
+    def _wrinkle_program(self, shading: str, regions: int) -> tuple:
+        """(program, vao over ibo_wrinkled) of ``shading`` summing ``regions`` regions, made on first use."""
+        key = (shading, regions)
+        if key not in self._wrinkle_programs:
+            prog = shaders.program(self.ctx, shading, ENCODE=int(self.encoded), WRINKLES=regions)
+            self._set_lighting(prog)
+            extra = [(self.vbo_tan, "3f 3f", "in_tan_s", "in_tan_t")] if "in_tan_s" in prog else []
+            self._wrinkle_programs[key] = (prog, self._vao(prog, self.ibo_wrinkled, extra))
+        return self._wrinkle_programs[key]
 
     def _set_lighting(self, prog) -> None:
         """The lighting preset's uniforms, once per program (a light it leaves out: zero radiance)."""
@@ -304,9 +316,14 @@ class SceneRenderer:
         active = self.maps.active(weights)
         if active.regions != self._active.regions:
             self._split = None
+            self._groups = []
             if active.count:  # the mapped triangles, split into those the regions can change and the rest
                 tris = self.mesh_triangles
-                wrinkled = np.intersect1d(self.maps.triangles(active), self._mapped_tris)
+                wrinkled, self._groups = self.maps.groups(active, self._mapped_tris)
+                rect = active.skin_rect
+                size = rect[:, 2:] - rect[:, :2]
+                skin_map = np.c_[1.0 / np.where(size > 0, size, 1.0), -rect[:, :2] / np.where(size > 0, size, 1.0)].astype(np.float32)
+                self._group_bytes = [(skin_map[sl].tobytes(), active.atlas_rect[sl].astype(np.float32).tobytes()) for _, _, sl in self._groups]
                 rest = np.setdiff1d(self._mapped_tris, wrinkled)
                 self.ibo_rest.write(np.ascontiguousarray(tris[rest], dtype=np.int32).tobytes())
                 self.ibo_wrinkled.write(np.ascontiguousarray(tris[wrinkled], dtype=np.int32).tobytes())
@@ -319,13 +336,14 @@ class SceneRenderer:
         _set(prog, "u_ks", r.ks * self.lighting.specular)
         _set(prog, "u_shin", r.shininess)
 
-    def _set_wrinkle_uniforms(self, prog) -> None:
-        a = self._active
-        _set(prog, "u_active", a.count)
-        if a.count:
-            for name, arr in (("u_weight_l", a.weight_l), ("u_weight_r", a.weight_r), ("u_skin_rect", a.skin_rect), ("u_atlas_rect", a.atlas_rect)):
-                if name in prog:
-                    prog[name].write(np.ascontiguousarray(arr, dtype=np.float32).tobytes())
+    def _set_wrinkle_uniforms(self, prog, group: int) -> None:
+        """The uniforms of draw group ``group``'s regions (``self._groups``): their weights and tiles."""
+        slots = self._groups[group][2]
+        skin_map, atlas_rect = self._group_bytes[group]
+        prog["u_weight_l"].write(self._active.weight_l[slots].tobytes())
+        prog["u_weight_r"].write(self._active.weight_r[slots].tobytes())
+        prog["u_skin_map"].write(skin_map)
+        prog["u_atlas_rect"].write(atlas_rect)
 
     # -- targets ----------------------------------------------------------------------------------
     def _make_targets(self) -> None:
@@ -383,6 +401,7 @@ class SceneRenderer:
         else:
             self._upload_changed(self._pos, v, self.vbo_pos, slice(0, 3))
             self._upload_changed(self._nrm, n, self.vbo_nrm, slice(0, 3))
+        self._tangents_stale = True
         t2 = time.perf_counter()
         self.timings.normals += t1 - t0
         self.timings.upload += t2 - t1
@@ -448,9 +467,10 @@ class SceneRenderer:
         split = self._split
         if self._textures is not None:
             self._textures.use(_COLOR_UNIT, _WRINKLE_UNIT)
-        if split is not None:
-            wprog = self.prog_wrinkled[shading]
-            self._set_wrinkle_uniforms(wprog)
+        wprogs = [self._wrinkle_program(shading, len(g[2])) for g in self._groups] if split is not None else []
+        if any("in_tan_s" in p for p, _ in wprogs) and self._tangents_stale:
+            self.vbo_tan.write(self.maps.tangents(self._pos))
+            self._tangents_stale = False
         views = self.viewports(camera)
         self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
         for cam, (x, y, w, h) in views:
@@ -458,7 +478,7 @@ class SceneRenderer:
             view = cam.view().astype("f4")
             proj = cam.projection(w / h).astype("f4")
             lod = self.maps.color_lod(h * ss / (2 * _half_height(cam))) if self.maps is not None else 0.0
-            for p in (prog, wprog) if split is not None else (prog,):
+            for p in (prog, *{id(p): p for p, _ in wprogs}.values()):
                 p["u_view"].write(view.T.tobytes())
                 p["u_proj"].write(proj.T.tobytes())
                 _set(p, "u_ortho", bool(cam.ortho))
@@ -470,13 +490,13 @@ class SceneRenderer:
                 vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
             if split is not None:  # the mapped skin: the triangles no active region touches, then the rest
                 r = next(r for r in self.ranges if r.mapped)
-                rest, wrinkled = self.vao_split[shading]
                 self._set_range(prog, r)
                 if split[0]:
-                    rest.render(ctx.TRIANGLES, vertices=split[0])
-                self._set_range(wprog, r)
-                if split[1]:
-                    wrinkled.render(ctx.TRIANGLES, vertices=split[1])
+                    self.vao_rest[shading].render(ctx.TRIANGLES, vertices=split[0])
+                for g, ((first, count, _), (wprog, wvao)) in enumerate(zip(self._groups, wprogs)):  # one draw per set of regions
+                    self._set_range(wprog, r)
+                    self._set_wrinkle_uniforms(wprog, g)
+                    wvao.render(ctx.TRIANGLES, vertices=3 * count, first=3 * first)
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
                 self.prog_flat["u_color"].value = colour(WIRE_COLOR)
@@ -623,9 +643,9 @@ class SceneRenderer:
         if self._textures is not None:
             self._textures.release()
             self._textures = None
-        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
+        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "vbo_tan", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
-        objs += [*getattr(self, "prog_wrinkled", {}).values(), *(v for pair in getattr(self, "vao_split", {}).values() for v in pair)]
+        objs += [obj for pair in getattr(self, "_wrinkle_programs", {}).values() for obj in pair] + [*getattr(self, "vao_rest", {}).values()]
         objs += [getattr(self, n) for n in names if getattr(self, n, None) is not None]
         for obj in objs:
             obj.release()

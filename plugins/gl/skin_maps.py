@@ -19,6 +19,7 @@ from facs_engine.appearance import BakedAppearance, WrinkleDriver, bake_appearan
 from facs_engine.uv import skin_side, skin_uv
 
 from .color import srgb_to_linear
+from .skin_tangents import SkinTangents
 
 #: Regions the shader sums per fragment at most (``MAX_ACTIVE`` in shaders/appearance.glsl).
 MAX_ACTIVE = 16
@@ -61,7 +62,8 @@ class SkinMaps:
     driver : AU intensities -> (2R,) channel weights (``region.L``, ``region.R``);
     region_triangles : per region, the (T_k,) int32 skin triangles whose (s, t) box meets its tile:
     the only triangles its wrinkles can change (the renderer draws just those with the wrinkle shader);
-    texels_per_cm : the colour map's resolution on the rest skin (median over the skin's triangles).
+    texels_per_cm : the colour map's resolution on the rest skin (median over the skin's triangles);
+    tangents : the skin's per-vertex tangents of the deforming mesh (the Gouraud wrinkle shading's frame).
     """
 
     baked: BakedAppearance
@@ -69,6 +71,7 @@ class SkinMaps:
     driver: WrinkleDriver
     region_triangles: tuple[np.ndarray, ...]
     texels_per_cm: float
+    tangents: SkinTangents
 
     def color_lod(self, pixels_per_cm: float) -> float:
         """The colour map's mip level for a view that shows ``pixels_per_cm`` image pixels per cm."""
@@ -93,7 +96,8 @@ class SkinMaps:
             # |grad s|, |grad t| on the skin, 1/cm: turn the atlas's dh/ds, dh/dt (cm) into slopes
             per_cm = (tpc / baked.color.shape[1], tpc / baked.color.shape[0])
             tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas, per_cm)
-            maps = cls(baked, attrs, driver, tris, tpc)
+            tangents = SkinTangents(mesh.triangles[skin], attrs[:, :2], attrs[:, 2])
+            maps = cls(baked, attrs, driver, tris, tpc, tangents)
             _CACHE[rig] = maps
         return maps
 
@@ -106,6 +110,27 @@ class SkinMaps:
         if not active.count:
             return np.zeros(0, np.int32)
         return np.unique(np.concatenate([self.region_triangles[k] for k in active.regions])).astype(np.int32)
+
+    def groups(self, active: ActiveRegions, among: np.ndarray) -> tuple[np.ndarray, list[tuple[int, int, np.ndarray]]]:
+        """The triangles of ``among`` ((T,) int32 sorted) that the ``active`` regions can change, grouped by
+        the set of active regions each one meets: (triangles, [(first, count, slots)]) with the triangles
+        ordered by group, a group's ``count`` triangles from ``first``, and ``slots`` the positions in
+        ``active`` of its regions (int array). One draw per group loops over just its regions: on
+        llvmpipe a loop costs every pixel all its iterations (the lanes run masked, none skipped)."""
+        if not active.count:
+            return np.zeros(0, np.int32), []
+        mask = np.zeros(int(among.max(initial=-1)) + 1, np.int64)
+        for slot, k in enumerate(active.regions):
+            tris = self.region_triangles[k]
+            mask[tris[tris < len(mask)]] |= 1 << slot
+        m = mask[among]
+        order = np.argsort(m, kind="stable")
+        tris, m = among[order], m[order]
+        keep = m != 0
+        tris, m = tris[keep], m[keep]
+        sets, first, count = np.unique(m, return_index=True, return_counts=True)
+        slots = [np.flatnonzero((int(b) >> np.arange(active.count)) & 1) for b in sets]
+        return tris.astype(np.int32), [(int(f), int(c), sl) for f, c, sl in zip(first, count, slots)]
 
     def active(self, weights: np.ndarray) -> ActiveRegions:
         """The shader arrays for (R, 2) region weights: the regions with a non-zero weight on a side

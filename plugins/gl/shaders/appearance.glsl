@@ -5,23 +5,26 @@
 //   u_color     the colour map (BakedAppearance.color decoded to linear, RGBA16F, top row first, as is)
 //   u_wrinkles  the wrinkle atlas (WrinkleAtlas.texels, RGBA16F, uploaded as is),
 //               texel = (dh/ds, dh/dt, darkening, height): the height gradient in texture units (cm)
-//   u_active    number of regions with a non-zero weight on either side this frame (<= MAX_ACTIVE)
-//   u_weight_l[k], u_weight_r[k]       the k-th active region's .L and .R weights
-//   u_skin_rect[k], u_atlas_rect[k]    its tile in skin (s, t) and in the atlas
+//   WRINKLES    (#defined by the loader) the number of regions this draw sums: the wrinkle programs
+//               draw only the triangles some active region can change, grouped by the set of regions
+//               they meet (SkinMaps.groups), one program per set size; 0: no wrinkle code
+//   u_weight_l[k], u_weight_r[k]   the draw's k-th region's .L and .R weights
+//   u_skin_map[k]   its tile in skin (s, t) as (scale, offset): local = st * xy + zw, the tile is 0..1
+//   u_atlas_rect[k] the tile in the atlas, x0 y0 x1 y1
 // Gouraud stays the base (the paper's model): the vertex shader lights with the interpolated normal;
-// the fragment shader adds the *difference* a wrinkle makes, lit per pixel, so a frame with no active
-// region (or a pixel outside every active tile) is exactly the Gouraud image.
-
-#define MAX_ACTIVE 16
+// the fragment shader adds the *difference* a wrinkle makes (Gouraud: the first-order change of the
+// diffuse light, its response to the height gradient computed per vertex; Phong: the perturbed normal),
+// so a frame with no active region (or a pixel outside every active tile) is exactly the plain image.
 
 uniform bool u_mapped;
 uniform sampler2D u_color;
 uniform sampler2D u_wrinkles;
-uniform int u_active;
-uniform float u_weight_l[MAX_ACTIVE];
-uniform float u_weight_r[MAX_ACTIVE];
-uniform vec4 u_skin_rect[MAX_ACTIVE];   // s0, t0, s1, t1 in skin texture coordinates
-uniform vec4 u_atlas_rect[MAX_ACTIVE];  // the same tile in atlas coordinates
+#if WRINKLES
+uniform float u_weight_l[WRINKLES];
+uniform float u_weight_r[WRINKLES];
+uniform vec4 u_skin_map[WRINKLES];
+uniform vec4 u_atlas_rect[WRINKLES];
+#endif
 
 uniform float u_color_lod;  // the colour map's mip level for this view (texels per pixel, log2)
 
@@ -31,27 +34,26 @@ vec3 skin_albedo(vec2 st) {
     return u_mapped ? textureLod(u_color, st, u_color_lod).rgb : u_kd;  // the map is stored linear
 }
 
-bool wrinkles_on() {
-    return u_mapped && u_active > 0;
-}
-
-// Sum of the active regions at st, each at this side's weight: (dh/ds, dh/dt, darkening).
+#if WRINKLES
+// Sum of the draw's regions at st, each at this side's weight: (dh/ds, dh/dt, darkening).
 // side in -1..1: the midline (0) takes half of each side's weight, as the muscles move it.
+// Straight-line code, a constant count: on llvmpipe a loop of a uniform length, or a fetch under a
+// branch, cost the wrinkled pixels about five times this. A pixel outside a tile fetches at its
+// clamped edge and weighs that 0.
 vec3 wrinkle_detail(vec2 st, float side) {
     float left = clamp(0.5 + 0.5 * side, 0.0, 1.0);
     vec3 acc = vec3(0.0);
-    for (int k = 0; k < u_active; ++k) {
-        vec4 r = u_skin_rect[k];
-        if (st.x < r.x || st.y < r.y || st.x > r.z || st.y > r.w) continue;
-        vec2 local = (st - r.xy) / (r.zw - r.xy);
+    for (int k = 0; k < WRINKLES; ++k) {
+        vec2 local = st * u_skin_map[k].xy + u_skin_map[k].zw;
+        vec2 inner = clamp(local, 0.0, 1.0);
+        float w = local == inner ? mix(u_weight_r[k], u_weight_l[k], left) : 0.0;
         vec4 a = u_atlas_rect[k];
-        float w = mix(u_weight_r[k], u_weight_l[k], left);
-        // textureLod: this runs in non-uniform control flow, where implicit derivatives are undefined
-        acc += w * textureLod(u_wrinkles, mix(a.xy, a.zw, local), 0.0).xyz;
+        acc += w * textureLod(u_wrinkles, mix(a.xy, a.zw, inner), 0.0).xyz;
     }
     acc.z = clamp(acc.z, 0.0, 1.0);
     return acc;
 }
+#endif
 
 // The surface gradients of s and t (1/cm) from screen-space derivatives of the position and of st,
 // without tangents (Mikkelsen 2010, "Bump mapping unparametrized surfaces on the GPU"), so the frame

@@ -1,7 +1,8 @@
 #version 330
 // The paper's shading: lit per vertex, the light interpolated; back faces tinted by u_back. The light
 // is passed without the albedo (diffuse x albedo + specular) so the fragment shader can take the
-// albedo from the colour map, per pixel. ENCODE: see gouraud.frag.glsl.
+// albedo from the colour map, per pixel. ENCODE: see gouraud.frag.glsl. WRINKLES (the wrinkle
+// program): also how the vertex's diffuse light changes with the wrinkle's height gradient.
 #include "lighting.glsl"
 uniform mat4 u_view;
 uniform mat4 u_proj;
@@ -14,9 +15,28 @@ out vec3 v_front_s;
 out vec3 v_back_d;
 out vec3 v_back_s;
 out vec3 v_st;
-out vec3 v_pos;
-out vec3 v_nrm;
-out float v_ao;
+#if WRINKLES
+in vec3 in_tan_s;  // dP/dsigma and dP/dt (skin_tangents.py): sigma = side * s; cm per texture unit
+in vec3 in_tan_t;
+out vec3 v_dd_s;   // d(diffuse) / d(dh/dsigma) and d(diffuse) / d(dh/dt), to first order
+out vec3 v_dd_t;
+
+// The wrinkle's height h(sigma, t) tilts the normal by -grad h = -(dh/dsigma g_s + dh/dt g_t), with
+// g_s, g_t the surface gradients of sigma and t: the dual basis of the tangents in N's tangent plane.
+void wrinkle_response(vec3 N, vec3 ts, vec3 tt, float ao, out vec3 dd_s, out vec3 dd_t) {
+    ts -= dot(ts, N) * N;
+    tt -= dot(tt, N) * N;
+    float a = dot(ts, ts), b = dot(ts, tt), c = dot(tt, tt);
+    float det = a * c - b * b;
+    if (det <= 1e-12 * a * c || det <= 0.0) {  // no frame here (off the skin, a degenerate ring)
+        dd_s = dd_t = vec3(0.0);
+        return;
+    }
+    vec3 gs = (c * ts - b * tt) / det, gt = (a * tt - b * ts) / det;
+    dd_s = -diffuse_change(N, ao, gs);
+    dd_t = -diffuse_change(N, ao, gt);
+}
+#endif
 void main() {
     vec4 p = u_view * vec4(in_pos, 1.0);
     vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-p.xyz);
@@ -26,8 +46,8 @@ void main() {
     v_back_d *= u_back;
     v_back_s *= u_back;
     v_st = in_st;
-    v_pos = p.xyz;
-    v_nrm = N;
-    v_ao = in_nrm.w;
+#if WRINKLES
+    wrinkle_response(N, mat3(u_view) * in_tan_s, mat3(u_view) * in_tan_t, in_nrm.w, v_dd_s, v_dd_t);
+#endif
     gl_Position = u_proj * p;
 }

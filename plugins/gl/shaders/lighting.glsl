@@ -30,6 +30,16 @@ void light_terms(vec3 N, vec3 V, float ao, out vec3 diffuse, out vec3 spec) {
     spec = KEY * (u_ks * s * direct);
 }
 
+// The first-order change of light_terms' `diffuse` when N moves by a small dN (tangent to N), each
+// light's clamp held: d(diffuse) = diffuse_change(N, ao, dN). Linear in dN.
+vec3 diffuse_change(vec3 N, float ao, vec3 dN) {
+    float occ = mix(1.0, ao, u_occlusion);
+    vec3 lights = KEY * (dot(N, KEY_DIR) > 0.0 ? dot(dN, KEY_DIR) : 0.0)
+                + FILL * (dot(N, FILL_DIR) > 0.0 ? dot(dN, FILL_DIR) : 0.0)
+                + RIM * (dot(N, RIM_DIR) > 0.0 ? dot(dN, RIM_DIR) : 0.0);
+    return (0.5 * dN.y) * (SKY - GROUND) * occ + lights * (occ * occ);
+}
+
 vec3 shade(vec3 N, vec3 V, float ao) {
     vec3 d, s;
     light_terms(N, V, ao, d, s);

@@ -14,15 +14,13 @@ void main() {
     vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-v_pos);
     vec3 N = safe_normal(v_nrm, V);
     vec3 albedo = skin_albedo(v_st.xy);
-#if WRINKLES  // a separate program: llvmpipe pays for this code even where the branch is skipped
-    if (wrinkles_on()) {
-        vec3 gs, gt;
-        st_gradients(N, v_pos, v_st.xy, gs, gt);
-        vec3 w = wrinkle_detail(v_st.xy, v_st.z);
-        if (w != vec3(0.0)) {
-            N = perturb_normal(N, w.xy, gs, gt);
-            albedo *= 1.0 - w.z;
-        }
+#if WRINKLES  // a program of its own, drawn only where an active region can change the pixel
+    vec3 gs, gt;
+    st_gradients(N, v_pos, v_st.xy, gs, gt);
+    vec3 w = wrinkle_detail(v_st.xy, v_st.z);
+    if (w != vec3(0.0)) {
+        N = perturb_normal(N, w.xy, gs, gt);
+        albedo *= 1.0 - w.z;
     }
 #endif
     vec3 d, s;
