@@ -466,7 +466,7 @@ class SceneRenderer:
         prog, vao = self.prog[shading], self.vao[shading]
         split = self._split
         if self._textures is not None:
-            self._textures.use(_COLOR_UNIT, _WRINKLE_UNIT)
+            self._textures.use(_WRINKLE_UNIT)
         wprogs = [self._wrinkle_program(shading, len(g[2])) for g in self._groups] if split is not None else []
         if any("in_tan_s" in p for p, _ in wprogs) and self._tangents_stale:
             self.vbo_tan.write(self.maps.tangents(self._pos))
@@ -477,12 +477,12 @@ class SceneRenderer:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
             proj = cam.projection(w / h).astype("f4")
-            lod = self.maps.color_lod(h * ss / (2 * _half_height(cam))) if self.maps is not None else 0.0
+            if self._textures is not None:
+                self._textures.use_color(self.maps.color_lod(h * ss / (2 * _half_height(cam))), _COLOR_UNIT)
             for p in (prog, *{id(p): p for p, _ in wprogs}.values()):
                 p["u_view"].write(view.T.tobytes())
                 p["u_proj"].write(proj.T.tobytes())
                 _set(p, "u_ortho", bool(cam.ortho))
-                _set(p, "u_color_lod", lod)
             for r in self.ranges:
                 if r.mapped and split is not None:
                     continue  # drawn below, split

@@ -208,29 +208,56 @@ def _region_triangles(
     return tuple(out)
 
 
+def color_level(lod: float, levels: int) -> int:
+    """The mip level GL's nearest-mipmap filter takes for level of detail ``lod`` (of ``levels``)."""
+    return 0 if lod <= 0.5 else min(int(np.ceil(lod + 0.5)) - 1, levels - 1)
+
+
 class SkinTextures:
-    """The colour map (decoded to linear light once, RGBA16F, mipmapped) and the wrinkle atlas (RGBA16F)
-    in a moderngl context. Linear half floats, not sRGB8: llvmpipe's sRGB decode per fetch cost the
-    frame x1.24 against x1.07 (measured at 640x480, load 6)."""
+    """The colour map and the wrinkle atlas (RGBA16F, linear) in a moderngl context.
+
+    The colour map is one RGBA8 texture per mip level (GL's own mipmaps of the linear map), each
+    texel the *square root* of linear light, bilinear, no mipmapping: the renderer binds the level a
+    view needs (:meth:`use_color`) and the shader squares what it fetches. On llvmpipe an 8-bit
+    texture filters on its fast integer path and a texture without mipmaps skips the level
+    selection: together the map cost 640x480 x1.08 the frame against x1.18 for linear half floats
+    at an explicit level, and sRGB8's decode per fetch x1.24. Square-root encoding keeps 8 bits
+    enough in the dark (an sRGB level at most, where plain linear 8 bits band).
+    """
 
     def __init__(self, ctx, maps: SkinMaps):
         color = linear_rgba(maps.baked.color)
         h, w = color.shape[:2]
         # Image order, row 0 first: GL's first row is t = 0, the skin_uv convention (upload as is).
-        self.color = ctx.texture((w, h), 4, color.tobytes(), dtype="f2")
-        self.color.repeat_x = self.color.repeat_y = False
-        self.color.build_mipmaps()
-        self.color.filter = (ctx.LINEAR_MIPMAP_NEAREST, ctx.LINEAR)  # one bilinear fetch at the view's level
+        full = ctx.texture((w, h), 4, color.tobytes(), dtype="f2")
+        full.build_mipmaps()
+        self.color_levels = []
+        try:
+            for level in range(1 + int(np.log2(max(w, h)))):
+                lw, lh = max(w >> level, 1), max(h >> level, 1)
+                lin = np.frombuffer(full.read(level=level), np.float16).astype(np.float32).reshape(lh, lw, 4)
+                enc = np.round(np.sqrt(np.clip(lin, 0.0, 1.0)) * 255.0).astype(np.uint8)
+                tex = ctx.texture((lw, lh), 4, enc.tobytes())
+                tex.repeat_x = tex.repeat_y = False
+                tex.filter = (ctx.LINEAR, ctx.LINEAR)
+                self.color_levels.append(tex)
+        finally:
+            full.release()
         texels = np.ascontiguousarray(maps.baked.atlas.texels, dtype=np.float16)
         ah, aw = texels.shape[:2]
         self.wrinkles = ctx.texture((aw, ah), 4, texels.tobytes(), dtype="f2")
         self.wrinkles.repeat_x = self.wrinkles.repeat_y = False
         self.wrinkles.filter = (ctx.LINEAR, ctx.LINEAR)
 
-    def use(self, color_unit: int, wrinkle_unit: int) -> None:
-        self.color.use(color_unit)
+    def use(self, wrinkle_unit: int) -> None:
         self.wrinkles.use(wrinkle_unit)
 
+    def use_color(self, lod: float, unit: int) -> None:
+        """Bind the colour map's level for level of detail ``lod`` (``SkinMaps.color_lod``)."""
+        self.color_levels[color_level(lod, len(self.color_levels))].use(unit)
+
     def release(self) -> None:
-        self.color.release()
+        for tex in self.color_levels:
+            tex.release()
+        self.color_levels = []
         self.wrinkles.release()

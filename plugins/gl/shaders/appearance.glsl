@@ -2,7 +2,8 @@
 //   v_st        (s, t, side): facs_engine.uv.skin_uv (image convention) and skin_side (+1 left half,
 //               -1 right half, 0 midline), interpolated; zeros off the skin
 //   u_mapped    this draw range takes its albedo from u_color (the skin of a face with `appearance:`)
-//   u_color     the colour map (BakedAppearance.color decoded to linear, RGBA16F, top row first, as is)
+//   u_color     the colour map (BakedAppearance.color, top row first): the view's mip level, RGBA8,
+//               each texel sqrt(linear light) (skin_maps.SkinTextures)
 //   u_wrinkles  the wrinkle atlas (WrinkleAtlas.texels, RGBA16F, uploaded as is),
 //               texel = (dh/ds, dh/dt, darkening, height): the height gradient in texture units (cm)
 //   WRINKLES    (#defined by the loader) the number of regions this draw sums: the wrinkle programs
@@ -26,12 +27,14 @@ uniform vec4 u_skin_map[WRINKLES];
 uniform vec4 u_atlas_rect[WRINKLES];
 #endif
 
-uniform float u_color_lod;  // the colour map's mip level for this view (texels per pixel, log2)
-
-// An explicit level, not texture(): llvmpipe's per-pixel level of detail costs more than the fetch
-// (x1.3 the frame against x1.08). The renderer picks the level from the view's scale.
+// u_color is the view's level of the map alone (the renderer picks it from the view's scale), its
+// texels the square root of linear light: llvmpipe's per-pixel level of detail costs more than the
+// fetch (x1.3 the frame against x1.08).
 vec3 skin_albedo(vec2 st) {
-    return u_mapped ? textureLod(u_color, st, u_color_lod).rgb : u_kd;  // the map is stored linear
+    if (!u_mapped)
+        return u_kd;
+    vec3 c = textureLod(u_color, st, 0.0).rgb;
+    return c * c;
 }
 
 #if WRINKLES
