@@ -51,7 +51,7 @@ from .camera import Camera, Framing, Viewport
 from .color import linear_tuple, srgb_to_linear
 from .occlusion import ambient_occlusion, with_floors
 from .settings import SHADINGS, RenderSettings
-from .skin_maps import NO_REGIONS, ActiveRegions, SkinMaps, SkinTextures
+from .skin_maps import FLAT_LEVELS, NO_REGIONS, ActiveRegions, SkinMaps, SkinTextures
 
 #: Back faces (the inside of the head, seen through the mouth): a dark oral red, multiplied in.
 BACK_TINT = (0.20, 0.06, 0.05)
@@ -216,8 +216,10 @@ class SceneRenderer:
         # The wrinkle shaders are programs of their own (made on first use, one per shading and number
         # of regions summed), drawn only on the triangles the frame's active regions can change:
         # llvmpipe pays for their code on every fragment, even where it is skipped.
-        self.prog = {name: shaders.program(ctx, name, ENCODE=int(self.encoded), WRINKLES=0) for name in SHADINGS}
-        self._wrinkle_programs: dict[tuple[str, int], tuple] = {}  # (shading, regions) -> (program, vao)
+        self.prog = {name: shaders.program(ctx, name, ENCODE=int(self.encoded), MAPPED=0, WRINKLES=0) for name in SHADINGS}
+        # the mapped skin's (a program of its own: llvmpipe would fetch the map for every pixel of the others)
+        self.prog_mapped = {name: shaders.program(ctx, name, ENCODE=int(self.encoded), MAPPED=1, WRINKLES=0) for name in SHADINGS} if self.maps else {}
+        self._wrinkle_programs: dict[tuple[str, int, bool], tuple] = {}  # (shading, regions, mapped) -> (program, vao)
         self.prog_flat = shaders.program(ctx, "flat")
         # The final pass, offscreen (flipped, for a top-row-first readback) and into a window.
         if self.encoded and s.aa == "fxaa":
@@ -240,11 +242,13 @@ class SceneRenderer:
         self.vao = {name: self._vao(prog, self.ibo) for name, prog in self.prog.items()}
         self.vao_rest: dict[str, object] = {}
         self._mapped_tris = np.zeros(0, np.int32)
-        self._split: tuple[int, int] | None = None  # index counts (rest, wrinkled) while regions are active
-        self._groups: list[tuple[int, int, np.ndarray]] = []  # the wrinkled triangles' draws (SkinMaps.groups)
+        self._split: tuple[int, int] | None = None  # with maps: index counts (flat, detail) in ibo_rest
+        # the wrinkled triangles' draws: (first, count, region slots, on the colour map) (SkinMaps.groups)
+        self._groups: list[tuple[int, int, np.ndarray, bool]] = []
         self._group_bytes: list[tuple[bytes, bytes]] = []  # per group: its u_skin_map, u_atlas_rect
         if self.maps is not None:
             self._textures = SkinTextures(ctx, self.maps)
+            self._flat_albedo = tuple(float(c) for c in self.maps.flat_albedo)
             self._mapped_tris = np.concatenate(
                 [np.arange(r.first // 3, (r.first + r.count) // 3) for r in self.ranges if r.mapped] or [np.zeros(0, int)]
             ).astype(np.int32)
@@ -253,8 +257,9 @@ class SceneRenderer:
             self.ibo_wrinkled = ctx.buffer(reserve=size, dynamic=True)
             # The Gouraud wrinkle program's per-vertex frame (skin_tangents.py), written while regions are active.
             self.vbo_tan = ctx.buffer(reserve=V * 24, dynamic=True)
-            self.vao_rest = {name: self._vao(self.prog[name], self.ibo_rest) for name in SHADINGS}
-        for prog in self.prog.values():
+            self.vao_rest = {name: (self._vao(self.prog[name], self.ibo_rest), self._vao(self.prog_mapped[name], self.ibo_rest)) for name in SHADINGS}
+            self._split_mapped(NO_REGIONS)
+        for prog in (*self.prog.values(), *self.prog_mapped.values()):
             self._set_lighting(prog)
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
         self.vao_final = ctx.vertex_array(self.prog_final, []) if self.prog_final is not None else None
@@ -276,15 +281,18 @@ class SceneRenderer:
         self.timings = Timings()
 
     def _vao(self, prog, ibo, extra=()):
-        return self.ctx.vertex_array(prog, [*self._attrs, *extra], index_buffer=ibo, index_element_size=4)
+        """A vertex array of ``prog`` over ``ibo`` with the attributes it reads (GLSL drops the others)."""
+        attrs = [a for a in (*self._attrs, *extra) if all(name in prog for name in a[2:])]
+        return self.ctx.vertex_array(prog, attrs, index_buffer=ibo, index_element_size=4)
 
-    def _wrinkle_program(self, shading: str, regions: int) -> tuple:
-        """(program, vao over ibo_wrinkled) of ``shading`` summing ``regions`` regions, made on first use."""
-        key = (shading, regions)
+    def _wrinkle_program(self, shading: str, regions: int, mapped: bool) -> tuple:
+        """(program, vao over ibo_wrinkled) of ``shading`` summing ``regions`` regions, with the colour map
+        or without (``mapped``), made on first use."""
+        key = (shading, regions, mapped)
         if key not in self._wrinkle_programs:
-            prog = shaders.program(self.ctx, shading, ENCODE=int(self.encoded), WRINKLES=regions)
+            prog = shaders.program(self.ctx, shading, ENCODE=int(self.encoded), MAPPED=int(mapped), WRINKLES=regions)
             self._set_lighting(prog)
-            extra = [(self.vbo_tan, "3f 3f", "in_tan_s", "in_tan_t")] if "in_tan_s" in prog else []
+            extra = [(self.vbo_tan, "3f 3f", "in_tan_s", "in_tan_t")]
             self._wrinkle_programs[key] = (prog, self._vao(prog, self.ibo_wrinkled, extra))
         return self._wrinkle_programs[key]
 
@@ -315,23 +323,40 @@ class SceneRenderer:
             return
         active = self.maps.active(weights)
         if active.regions != self._active.regions:
-            self._split = None
-            self._groups = []
-            if active.count:  # the mapped triangles, split into those the regions can change and the rest
-                tris = self.mesh_triangles
-                wrinkled, self._groups = self.maps.groups(active, self._mapped_tris)
-                rect = active.skin_rect
-                size = rect[:, 2:] - rect[:, :2]
-                skin_map = np.c_[1.0 / np.where(size > 0, size, 1.0), -rect[:, :2] / np.where(size > 0, size, 1.0)].astype(np.float32)
-                self._group_bytes = [(skin_map[sl].tobytes(), active.atlas_rect[sl].astype(np.float32).tobytes()) for _, _, sl in self._groups]
-                rest = np.setdiff1d(self._mapped_tris, wrinkled)
-                self.ibo_rest.write(np.ascontiguousarray(tris[rest], dtype=np.int32).tobytes())
-                self.ibo_wrinkled.write(np.ascontiguousarray(tris[wrinkled], dtype=np.int32).tobytes())
-                self._split = (3 * len(rest), 3 * len(wrinkled))
+            self._split_mapped(active)
         self._active = active
 
+    def _split_mapped(self, active: ActiveRegions) -> None:
+        """Sort the mapped skin's triangles for ``active``'s regions: those no active region can change
+        into ``ibo_rest``, first those the colour map is flat over (SkinMaps.color_detail: drawn without
+        it), then the rest; those a region can change into ``ibo_wrinkled``, by draw group."""
+        tris, mapped, detail = self.mesh_triangles, self._mapped_tris, self.maps.color_detail
+        wrinkled, groups = self.maps.groups(active, mapped)
+        # each group in two: where the colour map is flat (drawn without it), then where not
+        pieces, self._groups, at = [], [], 0
+        for first, count, slots in groups:
+            part = wrinkled[first : first + count]
+            for on_map in (False, True):
+                piece = part[detail[part] == on_map]
+                if len(piece):
+                    self._groups.append((at, len(piece), slots, on_map))
+                    pieces.append(piece)
+                    at += len(piece)
+        wrinkled = np.concatenate(pieces) if pieces else wrinkled
+        rect = active.skin_rect
+        size = rect[:, 2:] - rect[:, :2]
+        size = np.where(size > 0, size, 1.0)
+        skin_map = np.c_[1.0 / size, -rect[:, :2] / size].astype(np.float32)
+        self._group_bytes = [(skin_map[g[2]].tobytes(), active.atlas_rect[g[2]].astype(np.float32).tobytes()) for g in self._groups]
+        rest = np.setdiff1d(mapped, wrinkled)
+        detail = self.maps.color_detail[rest]
+        flat, rest = rest[~detail], rest[detail]
+        self.ibo_rest.write(np.ascontiguousarray(tris[np.r_[flat, rest]], dtype=np.int32).tobytes())
+        if len(wrinkled):
+            self.ibo_wrinkled.write(np.ascontiguousarray(tris[wrinkled], dtype=np.int32).tobytes())
+        self._split = (3 * len(flat), 3 * len(rest))
+
     def _set_range(self, prog, r: DrawRange) -> None:
-        _set(prog, "u_mapped", r.mapped)
         _set(prog, "u_kd", r.kd)
         _set(prog, "u_ks", r.ks * self.lighting.specular)
         _set(prog, "u_shin", r.shininess)
@@ -464,39 +489,30 @@ class SceneRenderer:
         if shading not in self.prog:
             raise FacsError(f"shading {shading!r}: choose one of {', '.join(self.prog)}")
         prog, vao = self.prog[shading], self.vao[shading]
-        split = self._split
         if self._textures is not None:
             self._textures.use(_WRINKLE_UNIT)
-        wprogs = [self._wrinkle_program(shading, len(g[2])) for g in self._groups] if split is not None else []
-        if any("in_tan_s" in p for p, _ in wprogs) and self._tangents_stale:
-            self.vbo_tan.write(self.maps.tangents(self._pos))
-            self._tangents_stale = False
         views = self.viewports(camera)
         self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
             proj = cam.projection(w / h).astype("f4")
-            if self._textures is not None:
-                self._textures.use_color(self.maps.color_lod(h * ss / (2 * _half_height(cam))), _COLOR_UNIT)
-            for p in (prog, *{id(p): p for p, _ in wprogs}.values()):
+            level = self._textures.use_color(self.maps.color_lod(h * ss / (2 * _half_height(cam))), _COLOR_UNIT) if self.maps is not None else 0
+            # a small view (level > FLAT_LEVELS): the flat triangles' texels reach other colours, all take the map
+            wprogs = [self._wrinkle_program(shading, len(g[2]), g[3] or level > FLAT_LEVELS) for g in self._groups]
+            if wprogs and self._tangents_stale and "in_tan_s" in wprogs[0][0]:
+                self.vbo_tan.write(self.maps.tangents(self._pos))
+                self._tangents_stale = False
+            for p in (prog, *self.prog_mapped.values(), *{id(p): p for p, _ in wprogs}.values()):
                 p["u_view"].write(view.T.tobytes())
                 p["u_proj"].write(proj.T.tobytes())
                 _set(p, "u_ortho", bool(cam.ortho))
-            for r in self.ranges:
-                if r.mapped and split is not None:
-                    continue  # drawn below, split
+            for r in self.ranges:  # in triangle order: the skin first, hiding most of the eyes and teeth
+                if r.mapped:
+                    self._draw_mapped(r, shading, level, wprogs)
+                    continue
                 self._set_range(prog, r)
                 vao.render(ctx.TRIANGLES, vertices=r.count, first=r.first)
-            if split is not None:  # the mapped skin: the triangles no active region touches, then the rest
-                r = next(r for r in self.ranges if r.mapped)
-                self._set_range(prog, r)
-                if split[0]:
-                    self.vao_rest[shading].render(ctx.TRIANGLES, vertices=split[0])
-                for g, ((first, count, _), (wprog, wvao)) in enumerate(zip(self._groups, wprogs)):  # one draw per set of regions
-                    self._set_range(wprog, r)
-                    self._set_wrinkle_uniforms(wprog, g)
-                    wvao.render(ctx.TRIANGLES, vertices=3 * count, first=3 * first)
             if wireframe:
                 self.prog_flat["u_mvp"].write((proj @ view).T.astype("f4").tobytes())
                 self.prog_flat["u_color"].value = colour(WIRE_COLOR)
@@ -511,6 +527,25 @@ class SceneRenderer:
         if not self.encoded:
             ctx.disable_direct(_GL_FRAMEBUFFER_SRGB)
         self.timings.draw += time.perf_counter() - t0
+
+    def _draw_mapped(self, r: DrawRange, shading: str, level: int, wprogs: list) -> None:
+        """The mapped skin ``r``: where the colour map is flat, where not, and where a region wrinkles."""
+        ctx = self.ctx
+        (prog, vao), (mprog, mvao) = (self.prog[shading], self.vao_rest[shading][0]), (self.prog_mapped[shading], self.vao_rest[shading][1])
+        flat, detail = self._split
+        if level > FLAT_LEVELS:  # a small view: the flat triangles' texels reach other colours
+            flat, detail = 0, flat + detail
+        plain = replace(r, kd=self._flat_albedo)  # where the map is flat: its colour, no map
+        if flat:
+            self._set_range(prog, plain)
+            vao.render(ctx.TRIANGLES, vertices=flat)
+        if detail:
+            self._set_range(mprog, r)
+            mvao.render(ctx.TRIANGLES, vertices=detail, first=sum(self._split) - detail)
+        for g, ((first, count, _, on_map), (wprog, wvao)) in enumerate(zip(self._groups, wprogs)):  # one draw per set of regions
+            self._set_range(wprog, r if on_map or level > FLAT_LEVELS else plain)
+            self._set_wrinkle_uniforms(wprog, g)
+            wvao.render(ctx.TRIANGLES, vertices=3 * count, first=3 * first)
 
     def _separators(self, fbo, line, ss: int, flipped: bool = False) -> None:
         """The lines between the quadrants of the four-view layout (``flipped``: in the upside-down image)."""
@@ -645,7 +680,8 @@ class SceneRenderer:
             self._textures = None
         names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "vbo_tan", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
-        objs += [obj for pair in getattr(self, "_wrinkle_programs", {}).values() for obj in pair] + [*getattr(self, "vao_rest", {}).values()]
+        objs += [obj for pair in getattr(self, "_wrinkle_programs", {}).values() for obj in pair] + [*getattr(self, "prog_mapped", {}).values()]
+        objs += [v for pair in getattr(self, "vao_rest", {}).values() for v in pair]
         objs += [getattr(self, n) for n in names if getattr(self, n, None) is not None]
         for obj in objs:
             obj.release()

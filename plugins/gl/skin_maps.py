@@ -63,7 +63,10 @@ class SkinMaps:
     region_triangles : per region, the (T_k,) int32 skin triangles whose (s, t) box meets its tile:
     the only triangles its wrinkles can change (the renderer draws just those with the wrinkle shader);
     texels_per_cm : the colour map's resolution on the rest skin (median over the skin's triangles);
-    tangents : the skin's per-vertex tangents of the deforming mesh (the Gouraud wrinkle shading's frame).
+    tangents : the skin's per-vertex tangents of the deforming mesh (the Gouraud wrinkle shading's frame);
+    flat_albedo : (3,) float32 linear, the colour map's most common colour; color_detail : (T,) bool, the
+    skin triangles that need the map: the others are drawn in ``flat_albedo`` without it at the levels up
+    to FLAT_LEVELS (it is that colour all over them).
     """
 
     baked: BakedAppearance
@@ -72,6 +75,8 @@ class SkinMaps:
     region_triangles: tuple[np.ndarray, ...]
     texels_per_cm: float
     tangents: SkinTangents
+    flat_albedo: np.ndarray
+    color_detail: np.ndarray
 
     def color_lod(self, pixels_per_cm: float) -> float:
         """The colour map's mip level for a view that shows ``pixels_per_cm`` image pixels per cm."""
@@ -97,7 +102,8 @@ class SkinMaps:
             per_cm = (tpc / baked.color.shape[1], tpc / baked.color.shape[0])
             tris = _region_triangles(mesh.triangles, skin, attrs[:, :2], baked.atlas, per_cm)
             tangents = SkinTangents(mesh.triangles[skin], attrs[:, :2], attrs[:, 2])
-            maps = cls(baked, attrs, driver, tris, tpc, tangents)
+            flat, detail = _color_detail(mesh.triangles, skin, attrs[:, :2], baked.color)
+            maps = cls(baked, attrs, driver, tris, tpc, tangents, flat, detail)
             _CACHE[rig] = maps
         return maps
 
@@ -193,19 +199,43 @@ def _region_triangles(
             y0, y1 = int(round(b0 * H)), int(round(b1 * H))
             tile = atlas.texels[y0:y1, x0:x1, :3]
             detail = np.abs(tile[..., 0]) * per_cm[0] + np.abs(tile[..., 1]) * per_cm[1] + np.abs(tile[..., 2])
-            busy = (detail > DETAIL_EPS).astype(np.int64)
-            sat = np.zeros((busy.shape[0] + 1, busy.shape[1] + 1), np.int64)
-            sat[1:, 1:] = busy.cumsum(0).cumsum(1)
-            tw, th = busy.shape[1], busy.shape[0]
-            # the triangle's box in tile texels, one texel wider each side
-            cx0 = np.clip(np.floor((lo[idx, 0] - s0) / (s1 - s0) * tw) - 1, 0, tw).astype(int)
-            cx1 = np.clip(np.ceil((hi[idx, 0] - s0) / (s1 - s0) * tw) + 1, 0, tw).astype(int)
-            cy0 = np.clip(np.floor((lo[idx, 1] - t0) / (t1 - t0) * th) - 1, 0, th).astype(int)
-            cy1 = np.clip(np.ceil((hi[idx, 1] - t0) / (t1 - t0) * th) + 1, 0, th).astype(int)
-            count = sat[cy1, cx1] - sat[cy0, cx1] - sat[cy1, cx0] + sat[cy0, cx0]
-            idx = idx[count > 0]
+            origin, size = np.array([s0, t0]), np.array([s1 - s0, t1 - t0])
+            idx = idx[_boxes_touch(detail > DETAIL_EPS, (lo[idx] - origin) / size, (hi[idx] - origin) / size, 1)]
         out.append(idx.astype(np.int32))
     return tuple(out)
+
+
+def _boxes_touch(busy: np.ndarray, lo: np.ndarray, hi: np.ndarray, margin: int) -> np.ndarray:
+    """(N,) bool: the boxes lo..hi ((N, 2) in image coordinates 0..1, x then y) that hold a true texel of
+    ``busy`` (h, w) within ``margin`` texels (a summed-area table)."""
+    b = busy.astype(np.int64)
+    sat = np.zeros((b.shape[0] + 1, b.shape[1] + 1), np.int64)
+    sat[1:, 1:] = b.cumsum(0).cumsum(1)
+    h, w = b.shape
+    x0 = np.clip(np.floor(lo[:, 0] * w) - margin, 0, w).astype(int)
+    x1 = np.clip(np.ceil(hi[:, 0] * w) + margin, 0, w).astype(int)
+    y0 = np.clip(np.floor(lo[:, 1] * h) - margin, 0, h).astype(int)
+    y1 = np.clip(np.ceil(hi[:, 1] * h) + margin, 0, h).astype(int)
+    return (sat[y1, x1] - sat[y0, x1] - sat[y1, x0] + sat[y0, x0]) > 0
+
+
+#: The colour map's levels at which flat skin triangles may skip it (the margin below covers their
+#: bilinear reach: a texel of level L spans 2**L of level 0, and the filter one more of level L).
+FLAT_LEVELS = 3
+FLAT_MARGIN = 2 ** (FLAT_LEVELS + 1)
+
+
+def _color_detail(triangles: np.ndarray, skin: np.ndarray, st: np.ndarray, color: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(flat albedo (3,) float32 linear, (T,) bool): the colour map's most common colour, and the skin
+    triangles whose (s, t) box comes within FLAT_MARGIN texels of a texel of another colour: the only
+    ones that need the map (the rest show that one colour at every level up to FLAT_LEVELS)."""
+    rgb = np.asarray(color)[..., :3]
+    values, counts = np.unique(rgb.reshape(-1, 3), axis=0, return_counts=True)
+    mode = values[counts.argmax()]
+    corners = st[triangles].astype(np.float64)
+    detail = skin.copy()
+    detail[skin] = _boxes_touch((rgb != mode).any(axis=2), corners[skin].min(axis=1), corners[skin].max(axis=1), FLAT_MARGIN)
+    return srgb_to_linear(mode.astype(np.float32) / 255.0).astype(np.float32), detail
 
 
 def color_level(lod: float, levels: int) -> int:
@@ -252,9 +282,11 @@ class SkinTextures:
     def use(self, wrinkle_unit: int) -> None:
         self.wrinkles.use(wrinkle_unit)
 
-    def use_color(self, lod: float, unit: int) -> None:
-        """Bind the colour map's level for level of detail ``lod`` (``SkinMaps.color_lod``)."""
-        self.color_levels[color_level(lod, len(self.color_levels))].use(unit)
+    def use_color(self, lod: float, unit: int) -> int:
+        """Bind the colour map's level for level of detail ``lod`` (``SkinMaps.color_lod``); returns the level."""
+        level = color_level(lod, len(self.color_levels))
+        self.color_levels[level].use(unit)
+        return level
 
     def release(self) -> None:
         for tex in self.color_levels:

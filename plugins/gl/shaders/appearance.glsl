@@ -1,7 +1,8 @@
 // The skin's appearance maps (docs/appearance.md): the colour map and the AU-driven wrinkle atlas.
 //   v_st        (s, t, side): facs_engine.uv.skin_uv (image convention) and skin_side (+1 left half,
 //               -1 right half, 0 midline), interpolated; zeros off the skin
-//   u_mapped    this draw range takes its albedo from u_color (the skin of a face with `appearance:`)
+//   MAPPED      (#defined by the loader) 1: the albedo from u_color (the skin of a face with
+//               `appearance:`; a program of its own: llvmpipe fetches under a uniform branch too), 0: u_kd
 //   u_color     the colour map (BakedAppearance.color, top row first): the view's mip level, RGBA8,
 //               each texel sqrt(linear light) (skin_maps.SkinTextures)
 //   u_wrinkles  the wrinkle atlas (WrinkleAtlas.texels, RGBA16F, uploaded as is),
@@ -17,7 +18,6 @@
 // diffuse light, its response to the height gradient computed per vertex; Phong: the perturbed normal),
 // so a frame with no active region (or a pixel outside every active tile) is exactly the plain image.
 
-uniform bool u_mapped;
 uniform sampler2D u_color;
 uniform sampler2D u_wrinkles;
 #if WRINKLES
@@ -31,10 +31,12 @@ uniform vec4 u_atlas_rect[WRINKLES];
 // texels the square root of linear light: llvmpipe's per-pixel level of detail costs more than the
 // fetch (x1.3 the frame against x1.08).
 vec3 skin_albedo(vec2 st) {
-    if (!u_mapped)
-        return u_kd;
+#if MAPPED
     vec3 c = textureLod(u_color, st, 0.0).rgb;
     return c * c;
+#else
+    return u_kd;
+#endif
 }
 
 #if WRINKLES
