@@ -354,6 +354,8 @@ class SceneRenderer:
         self.ibo_rest.write(np.ascontiguousarray(tris[np.r_[flat, rest]], dtype=np.int32).tobytes())
         if len(wrinkled):
             self.ibo_wrinkled.write(np.ascontiguousarray(tris[wrinkled], dtype=np.int32).tobytes())
+            self._tangents = self.maps.tangents.subset(np.unique(tris[wrinkled]))  # just the wrinkled triangles' vertices
+            self._tangents_stale = True
         self._split = (3 * len(flat), 3 * len(rest))
 
     def _set_range(self, prog, r: DrawRange) -> None:
@@ -501,7 +503,7 @@ class SceneRenderer:
             # a small view (level > FLAT_LEVELS): the flat triangles' texels reach other colours, all take the map
             wprogs = [self._wrinkle_program(shading, len(g[2]), g[3] or level > FLAT_LEVELS) for g in self._groups]
             if wprogs and self._tangents_stale and "in_tan_s" in wprogs[0][0]:
-                self.vbo_tan.write(self.maps.tangents(self._pos))
+                self.vbo_tan.write(self._tangents(self._pos))
                 self._tangents_stale = False
             for p in (prog, *self.prog_mapped.values(), *{id(p): p for p, _ in wprogs}.values()):
                 p["u_view"].write(view.T.tobytes())

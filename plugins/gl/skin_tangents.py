@@ -45,9 +45,23 @@ class SkinTangents:
         cols = np.r_[j, j, i, i]
         vals = np.r_[c[:, 0], c[:, 1], -c[:, 0], -c[:, 1]]
         self.operator = sp.csr_matrix((vals, (rows, cols)), shape=(2 * V, V), dtype=np.float32)
+        self.vertices: np.ndarray | None = None  # all
         self._out = np.zeros((V, 6), np.float32)
+
+    def subset(self, vertices: np.ndarray) -> "SkinTangents":
+        """The same tangents at ``vertices`` only ((n,) int): its call fills just their rows (the others stay zero)."""
+        sub = object.__new__(SkinTangents)
+        sub.n_vertices = self.n_vertices
+        sub.vertices = np.asarray(vertices, dtype=np.int64)
+        sub.operator = self.operator[np.c_[2 * sub.vertices, 2 * sub.vertices + 1].ravel()]
+        sub._out = np.zeros((self.n_vertices, 6), np.float32)
+        return sub
 
     def __call__(self, positions: np.ndarray) -> np.ndarray:
         """(V, 3) cm -> (V, 6) float32 [dP/dσ, dP/dt] into a buffer of this object's (valid until the next call)."""
-        self._out[:] = (self.operator @ np.asarray(positions, dtype=np.float32)).reshape(self.n_vertices, 6)
+        t = self.operator @ np.asarray(positions, dtype=np.float32)
+        if self.vertices is None:
+            self._out[:] = t.reshape(self.n_vertices, 6)
+        else:
+            self._out[self.vertices] = t.reshape(-1, 6)
         return self._out
