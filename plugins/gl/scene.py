@@ -485,7 +485,19 @@ class SceneRenderer:
         fbo.use()
         if not self.encoded:
             ctx.enable_direct(_GL_FRAMEBUFFER_SRGB)
-        fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
+        views = self.viewports(camera)
+        self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
+        if self.prog_final is not None and self.encoded and self._own_context:
+            # FXAA offscreen reads the scene only in and near the face rectangles (present): clear just
+            # there (a window's present, with a context given by the viewer, reads all of it)
+            m, H = self.FXAA_REACH, self.height
+            for x, top, w, h in self._aa_rects:
+                x0, y0 = max(x - m, 0), max(H - top - h - m, 0)
+                x1, y1 = min(x + w + m, self.width), min(H - top + m, H)
+                if x1 > x0 and y1 > y0:
+                    fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0, viewport=(x0, y0, x1 - x0, y1 - y0))
+        else:
+            fbo.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0)
         ctx.enable(ctx.DEPTH_TEST)
         ctx.disable(ctx.CULL_FACE)
         if shading not in self.prog:
@@ -493,8 +505,6 @@ class SceneRenderer:
         prog, vao = self.prog[shading], self.vao[shading]
         if self._textures is not None:
             self._textures.use(_WRINKLE_UNIT)
-        views = self.viewports(camera)
-        self._aa_rects = [self._face_rect(cam, vp) for cam, vp in views] if self.encoded else []
         for cam, (x, y, w, h) in views:
             fbo.viewport = (x * ss, y * ss, w * ss, h * ss)
             view = cam.view().astype("f4")
@@ -559,6 +569,8 @@ class SceneRenderer:
 
     #: Pixels added around the face's rectangle for the FXAA pass (its taps reach 1 pixel, its blend 4).
     AA_MARGIN = 6
+    #: How far outside its rectangle the FXAA pass reads the scene, pixels (taps 1, blend SPAN_MAX / 2, + 1).
+    FXAA_REACH = 6
 
     def _face_rect(self, cam: Camera, viewport: Viewport) -> tuple[int, int, int, int]:
         """(x, y, w, h) of the image, rows from the top, that can hold the mesh in this view: the
