@@ -14,7 +14,8 @@ Every figure is the best of several runs (``gl`` and ``floor`` alternate, so loa
 
 * floor: one draw of the mesh with a trivial shader into a plain 8-bit target + ``glReadPixels``
   (no lighting, no anti-aliasing, no materials): what the rasteriser costs for this mesh and size;
-* gl: ``SceneRenderer`` upload + draw + anti-aliasing + readback, synchronous (ratio: gl / floor);
+* gl: ``SceneRenderer`` upload + draw + anti-aliasing + readback, synchronous, with the face's colour
+  map and each frame's wrinkles (the default render; ratio: gl / floor);
 * e2e png (and ``--mp4``): the ``headless`` back end end to end on the scheduler's frames (deform,
   normals, GL, encoding, files), start-up excluded (printed apart); ratio: its ms/frame / floor;
 * deform and normals: the CPU stages, for reference.
@@ -24,8 +25,14 @@ process, the variants alternated: gl ms/frame of renderers without maps, with th
 with the smile's wrinkles (AU6's, AU12's), and with every region at weight 1 (the worst case); and the
 ``headless`` back end end to end with ``appearance=false`` and ``true``; ratios to the plain one.
 
+Unless ``--skip-appearance``, a run ends with that ``--appearance`` section for its first size and
+anti-aliasing mode (the issue 9 budget: maps within 15 % end to end at 640x480).
+
 ``--threads 1,2`` reruns everything in a child process per count N with ``LP_NUM_THREADS=N``
-(llvmpipe's rasteriser threads) and N PNG encoder threads, and prints one table per count.
+(llvmpipe's rasteriser threads) and N PNG encoder threads, and prints one table per count (the
+appearance section after the last).
+
+The figures of record: ``python benchmarks/render.py --threads 1,2 --mp4`` (all of the above in one run).
 """
 
 from __future__ import annotations
@@ -129,6 +136,7 @@ def end_to_end(rig, lib, states, size, aa: str, args, mp4: bool, appearance: boo
 
 def bench(label, rig, lib, states, size, aa, args) -> dict:
     from facs_engine_plugins.gl.scene import SceneRenderer
+    from facs_engine_plugins.gl.skin_maps import SkinMaps
 
     w, h = size
     poses = []
@@ -137,7 +145,7 @@ def bench(label, rig, lib, states, size, aa, args) -> dict:
         c, _, _, rot = rig.solve(s)
         poses.append(rig.deform(c, rot))
     deform = (time.perf_counter() - t0) / len(states) * 1e3
-    r = SceneRenderer(rig.mesh, width=w, height=h, aa=aa, creases=rig.face.lattice.creases, gl=args.gl)
+    r = SceneRenderer(rig.mesh, width=w, height=h, aa=aa, creases=rig.face.lattice.creases, gl=args.gl, maps=SkinMaps.from_rig(rig))
     floor = BareDraw(r.glc, poses[-1], rig.mesh.triangles, size)
     out = np.empty((h, w, 3), dtype=np.uint8)
     normals = [r.normals(p) for p in poses]
@@ -146,6 +154,7 @@ def bench(label, rig, lib, states, size, aa, args) -> dict:
     def gl_frame():
         i = next(k) % len(poses)
         r.set_vertices(poses[i], normals[i])
+        r.set_intensities(states[i])
         r.render()
         r.read(out)
 
@@ -257,6 +266,11 @@ def run(args) -> None:
                 line += f" | {row['deform']:5.2f}ms {row['normals']:5.2f}ms"
                 print(line, flush=True)
     print(f"# load {os.getloadavg()[0]:.2f} (1 min) at the end")
+    if not args.skip_appearance:
+        print(f"# the appearance maps' cost (--appearance), {args.frames} frames of the smile, best of 4 alternated rounds, "
+              f"load {os.getloadavg()[0]:.2f}", flush=True)
+        appearance_cost(rig, lib, states, sizes[0], args.aa.split(",")[0], args)
+        print(f"# load {os.getloadavg()[0]:.2f} (1 min) at the end")
 
 
 def main() -> None:
@@ -269,6 +283,7 @@ def main() -> None:
     ap.add_argument("--mp4", action="store_true", help="also time the MP4 (H.264) output end to end")
     ap.add_argument("--skip-big", action="store_true", help="only the default face")
     ap.add_argument("--appearance", action="store_true", help="the colour map's and wrinkles' cost instead")
+    ap.add_argument("--skip-appearance", action="store_true", help="no appearance section at the end")
     ap.add_argument("--threads", default="", help="comma-separated thread counts, one child run each (e.g. 1,2)")
     ap.add_argument("--encode-threads", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -284,9 +299,12 @@ def main() -> None:
             skip = True
             continue
         base.append(a)
-    for n in args.threads.split(","):
+    counts = args.threads.split(",")
+    for i, n in enumerate(counts):
         env = dict(os.environ, LP_NUM_THREADS=n)
-        subprocess.run([sys.executable, __file__, *base, "--encode-threads", n], env=env, check=True)
+        last = i == len(counts) - 1 or args.skip_appearance
+        subprocess.run([sys.executable, __file__, *base, "--encode-threads", n, *([] if last else ["--skip-appearance"])],
+                       env=env, check=True)
 
 
 if __name__ == "__main__":
