@@ -222,9 +222,11 @@ class SceneRenderer:
         self._wrinkle_programs: dict[tuple[str, int, bool], tuple] = {}  # (shading, regions, mapped) -> (program, vao)
         self.prog_flat = shaders.program(ctx, "flat")
         # The final pass, offscreen (flipped, for a top-row-first readback) and into a window.
+        self.prog_edges = None
         if self.encoded and s.aa == "fxaa":
-            self.prog_final = shaders.program(ctx, "fullscreen", "fxaa", FLIP=1)
-            self.prog_final_encode = shaders.program(ctx, "fullscreen", "fxaa", FLIP=0)
+            self.prog_final = shaders.program(ctx, "fullscreen", "fxaa", FLIP=1, EDGES=0)
+            self.prog_final_encode = shaders.program(ctx, "fullscreen", "fxaa", FLIP=0, EDGES=0)
+            self.prog_edges = shaders.program(ctx, "fullscreen", "fxaa", FLIP=1, EDGES=1)  # offscreen: two passes
         elif self.encoded:  # aa=none: offscreen reads the scene itself; a window gets a copy
             self.prog_final = None
             self.prog_final_encode = shaders.program(ctx, "fullscreen", "resolve", SS=1, ENCODE=0, FLIP=0)
@@ -264,6 +266,7 @@ class SceneRenderer:
         self.vao_flat = ctx.vertex_array(self.prog_flat, [(self.vbo_pos, "3f", "in_pos")], index_buffer=self.ibo, index_element_size=4)
         self.vao_final = ctx.vertex_array(self.prog_final, []) if self.prog_final is not None else None
         self.vao_final_encode = ctx.vertex_array(self.prog_final_encode, [])
+        self.vao_edges = ctx.vertex_array(self.prog_edges, []) if self.prog_edges is not None else None
 
         self._make_targets()
 
@@ -402,8 +405,10 @@ class SceneRenderer:
             self._targets += [depth, self.fbo_scene]
         if self.prog_final is not None:
             out = ctx.texture((self.width, self.height), 4, internal_format=fmt)
-            self.fbo_out = ctx.framebuffer([out])
-            self._targets += [out, self.fbo_out]
+            # FXAA's two passes mark the edge pixels in a depth buffer (present)
+            out_depth = ctx.depth_renderbuffer((self.width, self.height)) if self.prog_edges is not None else None
+            self.fbo_out = ctx.framebuffer([out], out_depth)
+            self._targets += [out, self.fbo_out] + ([out_depth] if out_depth is not None else [])
         else:
             self.fbo_out = None
             self._flipbuf = np.empty((self.height, self.width, 3), dtype=np.uint8)
@@ -621,13 +626,25 @@ class SceneRenderer:
             # FXAA leaves flat background as it is: clear the image to it (nearly free) and filter
             # only the rectangles that can hold the face (on llvmpipe the pass costs per pixel).
             bg = tuple(float(c) for c in self.background)
-            target.clear(*bg, 1.0)
+            target.clear(*bg, 1.0, depth=1.0)
             if len(self._aa_rects) > 1:
                 self._separators(target, tuple(float(c) for c in np.asarray(self.background) * 0.7), 1, flipped=True)
+            edges = self.vao_edges
+            if edges is not None:
+                self.prog_edges["u_tex"].value = 0
+                self.prog_edges["u_origin"].value = (0, 0)
+                self.prog_edges["u_size"].value = (self.width, self.height)
+            ctx.enable(ctx.DEPTH_TEST)
             for rect in self._aa_rects:
                 if rect[2] > 0 and rect[3] > 0:
                     target.scissor = rect
+                    if edges is not None:  # flat pixels written, at depth 0; edges left at 1
+                        ctx.depth_func = "1"
+                        edges.render(ctx.TRIANGLES, vertices=3)
+                        ctx.depth_func = "<"  # the full pass (at depth 0.5) where the first left 1
                     vao.render(ctx.TRIANGLES, vertices=3)
+            ctx.depth_func = "<"
+            ctx.disable(ctx.DEPTH_TEST)
             target.scissor = None
         else:
             vao.render(ctx.TRIANGLES, vertices=3)
@@ -692,7 +709,7 @@ class SceneRenderer:
         if self._textures is not None:
             self._textures.release()
             self._textures = None
-        names = ("vao_final", "vao_final_encode", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "vbo_tan", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
+        names = ("vao_final", "vao_final_encode", "vao_edges", "prog_edges", "vao_flat", "vbo_pos", "vbo_nrm", "vbo_st", "vbo_tan", "ibo", "ibo_rest", "ibo_wrinkled", "prog_flat", "prog_final", "prog_final_encode")
         objs = [*getattr(self, "vao", {}).values(), *getattr(self, "prog", {}).values(), *getattr(self, "_targets", [])]
         objs += [obj for pair in getattr(self, "_wrinkle_programs", {}).values() for obj in pair] + [*getattr(self, "prog_mapped", {}).values()]
         objs += [v for pair in getattr(self, "vao_rest", {}).values() for v in pair]

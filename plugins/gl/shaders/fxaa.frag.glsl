@@ -6,6 +6,9 @@
 // the pixel becomes a blend of taps along the edge (perpendicular to the gradient), the shorter span
 // when the longer one overshoots the neighbourhood's luma range. Flat areas keep their colour.
 // FLIP (#defined by the loader) writes the image upside down for a top-row-first readback.
+// EDGES (#defined): 1 is the first of two passes on llvmpipe, which runs the edge code on every pixel
+// however few take it: it writes the flat pixels' colour and depth 0, and leaves the edge pixels at
+// the cleared depth 1, where the second pass (EDGES 0, depth-tested) is all the fragments it shades.
 // u_tex needs linear filtering and clamp-to-edge.
 uniform sampler2D u_tex;
 uniform ivec2 u_origin;
@@ -27,7 +30,7 @@ void main() {
 #endif
     vec2 rcp = 1.0 / vec2(textureSize(u_tex, 0));
     vec2 uv = px * rcp;
-    vec3 rgbM = texture(u_tex, uv).rgb;
+    vec3 rgbM = texelFetch(u_tex, ivec2(px), 0).rgb;  // the texel centre: what the bilinear tap gives
     float lM = luma(rgbM);
     float lNW = luma(texture(u_tex, uv + vec2(-0.5, -0.5) * rcp).rgb);
     float lNE = luma(texture(u_tex, uv + vec2(0.5, -0.5) * rcp).rgb);
@@ -35,7 +38,13 @@ void main() {
     float lSE = luma(texture(u_tex, uv + vec2(0.5, 0.5) * rcp).rgb);
     float lMin = min(lM, min(min(lNW, lNE), min(lSW, lSE)));
     float lMax = max(lM, max(max(lNW, lNE), max(lSW, lSE)));
-    if (lMax - lMin < max(EDGE_THRESHOLD_MIN, lMax * EDGE_THRESHOLD)) {
+    bool plain = lMax - lMin < max(EDGE_THRESHOLD_MIN, lMax * EDGE_THRESHOLD);
+#if EDGES
+    f_color = vec4(rgbM, 1.0);
+    gl_FragDepth = plain ? 0.0 : 1.0;
+    return;
+#endif
+    if (plain) {
         f_color = vec4(rgbM, 1.0);
         return;
     }
