@@ -141,6 +141,7 @@ class ObjSequence(Backend):
         super().__init__(options, out)
         self._started = False
         self._pool: ThreadPoolExecutor | None = None
+        self._stage: ThreadPoolExecutor | None = None
         self._writer: WriteBehind | None = None
         self._written: list[dict[str, Any]] = []
         self._caches: list[_CacheBody] = []
@@ -179,6 +180,8 @@ class ObjSequence(Backend):
         self._pool = ThreadPoolExecutor(threads, thread_name_prefix="obj-format") if threads > 1 else None
         # Frame k is written while frame k+1 is computed; two waiting frames are enough to keep the disk busy.
         self._writer = WriteBehind(depth=2, fsync=o.fsync) if threads > 1 else None
+        # The normals and their text, in frame order on one thread, overlap the positions' text.
+        self._stage = ThreadPoolExecutor(1, thread_name_prefix="obj-normals") if self._writer is not None else None
         self._v_lines = RowText(b"v", o.precision, self._pool, threads)
         self._vn_lines = RowText(b"vn", o.precision, self._pool, threads)
         try:
@@ -215,12 +218,13 @@ class ObjSequence(Backend):
             raise FacsError(f"frame {frame.index}: vertices have shape {v.shape}, the mesh needs ({self._n_vertices}, 3)")
         check_finite(v, f"frame {frame.index}: vertices")
         pos = v if self._scale == 1.0 else v.astype(np.float64) * self._scale
-        chunks: list[Any] = [self._header(frame), self._mtllib, self._v_lines(pos)]
+        normal_lines: Any = b""
         if self._normals is not None:
-            nrm = self._normals(v)
-            check_finite(nrm, f"frame {frame.index}: normals")
-            chunks.append(self._vn_lines(nrm))
-        chunks += [self._vt, self._face_block]
+            if self._stage is not None:  # on its own thread, beside the positions' text; the writer waits for it
+                normal_lines = self._stage.submit(self._normal_lines, np.array(v, copy=True), frame.index)
+            else:
+                normal_lines = self._normal_lines(v, frame.index)
+        chunks: list[Any] = [self._header(frame), self._mtllib, self._v_lines(pos), normal_lines, self._vt, self._face_block]
         file = self.files.name(frame.index)
         entry = {
             "index": int(frame.index),
@@ -236,6 +240,12 @@ class ObjSequence(Backend):
             self._written.append(entry)
         else:  # listed once the file is whole on disk
             self._writer.submit(self.out / file, chunks, lambda: self._written.append(entry))
+
+    def _normal_lines(self, v: np.ndarray, index: int) -> np.ndarray:
+        """The ``vn`` lines of frame ``index``'s (V, 3) vertices (one call at a time: both keep state)."""
+        nrm = self._normals(v)
+        check_finite(nrm, f"frame {index}: normals")
+        return self._vn_lines(nrm)
 
     def finish(self, error: BaseException | None) -> None:
         if not self._started:
@@ -266,6 +276,9 @@ class ObjSequence(Backend):
                 failure, ok = exc, False
             finally:
                 writer.close()
+        if self._stage is not None:  # idle: every write waited for its frame's normals
+            self._stage.shutdown(wait=True, cancel_futures=True)
+            self._stage = None
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None

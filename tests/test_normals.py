@@ -106,3 +106,32 @@ def test_two_threads_and_a_reused_output_give_the_same_normals(lattice, threads)
         for v in range(0, len(verts), 7):
             if topo.row[v] != CREASE:
                 np.testing.assert_allclose(got[v], _expected_plain(moved, topo.triangles, v)[0], atol=1e-5)
+
+
+@pytest.mark.parametrize("share", [0.05, 0.3, 0.9])
+def test_a_partly_moved_frame_gives_the_full_computation_bit_for_bit(lattice, share):
+    """Where few vertices moved only their faces' normals are recomputed; more than
+    INCREMENTAL_MAX_MOVED recomputes all. Either way the result is a fresh object's, exactly."""
+    verts, topo = lattice
+    rng = np.random.default_rng(3)
+    frames = VertexNormals(len(verts), topo.triangles, topo, creases=[CREASE])
+    frames(verts)
+    moved = verts.copy()
+    for _ in range(3):  # a chain of frames: each builds on the last call's buffers
+        pick = rng.random(len(verts)) < share
+        pick[0] = True
+        moved = moved.copy()
+        moved[pick] += rng.normal(scale=0.05, size=(int(pick.sum()), 3))
+        got = frames(moved)
+        fresh = VertexNormals(len(verts), topo.triangles, topo, creases=[CREASE])(moved)
+        assert np.array_equal(got, fresh)
+    assert np.array_equal(frames(moved), fresh)  # nothing moved: the same normals
+
+
+def test_a_vertex_count_change_recomputes_everything(lattice):
+    verts, topo = lattice
+    normals = VertexNormals(len(verts), topo.triangles)
+    normals(verts)
+    with pytest.raises(ValueError):
+        normals(verts[:-1])  # the wrong shape is refused, not half-updated
+    np.testing.assert_array_equal(normals(verts * 1.5), VertexNormals(len(verts), topo.triangles)(verts * 1.5))

@@ -40,3 +40,17 @@ def test_weighted_turn_is_the_rotation_of_each_points_angle():
     axis = np.array([0.6, 0.0, 0.8])
     expected = [axis_angle_matrix(axis, a) @ p for p, a in zip(pts, angles)]
     assert rotate_weighted(pts, axis, angles) == pytest.approx(np.array(expected), abs=1e-13)
+
+
+def test_weighted_turn_about_a_pivot_with_shared_angles():
+    rng = np.random.default_rng(2)
+    pts = rng.normal(size=(40, 3)).astype(np.float32)
+    axis = np.array([0.0, 0.6, 0.8])
+    pivot = np.array([1.0, -2.0, 0.5])
+    levels = np.array([0.0, 0.3, -1.2])
+    index = rng.integers(0, 3, len(pts))
+    got = rotate_weighted(pts, axis, levels, pivot, dtype=np.float32, index=index)
+    expected = [axis_angle_matrix(axis, levels[i]) @ (p - pivot) + pivot for p, i in zip(pts.astype(np.float64), index)]
+    assert got.dtype == np.float32
+    np.testing.assert_allclose(got, expected, atol=2e-6)
+    assert np.array_equal(got[index == 0], pts[index == 0])  # no turn: exactly in place

@@ -54,3 +54,20 @@ def test_a_failure_surfaces_in_the_next_submit_once_the_queue_is_full(tmp_path, 
         w.submit(tmp_path / "b", [b"y"])
     w.close()  # the skipped write is not raised again
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_future_chunk_is_waited_for_and_its_failure_fails_the_write(tmp_path):
+    from concurrent.futures import Future
+
+    text, broken = Future(), Future()
+    w = WriteBehind(depth=4)
+    w.submit(tmp_path / "a.txt", [b"v 1\n", text, b"f 1\n"])
+    w.submit(tmp_path / "b.txt", [broken])
+    w.submit(tmp_path / "c.txt", [b"later"])
+    text.set_result(b"vn 0\n")
+    broken.set_exception(ValueError("frame 1: normals hold NaN"))
+    with pytest.raises(ValueError, match="normals hold NaN"):
+        w.drain()
+    w.close()
+    assert (tmp_path / "a.txt").read_bytes() == b"v 1\nvn 0\nf 1\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]  # nothing of b, nor of the skipped c

@@ -144,7 +144,10 @@ def _plugins(folders):
 
 def _run(args, plugins) -> int:
     if args.command == "render":
+        from .allocator import keep_freed_memory
         from .api import render
+
+        keep_freed_memory()  # a frame loop reuses its big buffers instead of faulting in new pages
 
         result = render(
             args.target,

@@ -32,13 +32,19 @@ def edge_ramp(index: np.ndarray, first: int, last: int, fade_first: int, fade_la
 
 @dataclass(frozen=True)
 class JawRig:
-    """Compiled jaw: skin vertices (K,) int32 with weights (K,) float32 in (0, 1], pivot (3,), unit axis (3,)."""
+    """Compiled jaw: skin vertices (K,) int32 with weights (K,) float32 in (0, 1], pivot (3,), unit axis (3,).
+
+    ``levels`` (M,) are the distinct weights and ``level_of`` (K,) picks each vertex's: the ramps give
+    few distinct values, so a frame takes M cosines, not K.
+    """
 
     vertices: np.ndarray
     weights: np.ndarray
     pivot: np.ndarray
     axis: np.ndarray
     max_open_deg: float
+    levels: np.ndarray
+    level_of: np.ndarray
 
     @classmethod
     def compile(cls, jaw: Jaw, topo: SkinTopology) -> "JawRig":
@@ -54,22 +60,44 @@ class JawRig:
         w = w_rows * w_cols
         keep = w > 0
         axis = np.asarray(jaw.axis, dtype=np.float64)
+        weights = w[keep].astype(np.float32)
+        levels, level_of = np.unique(weights, return_inverse=True)
         return cls(
             idx[keep].astype(np.int32),
-            w[keep].astype(np.float32),
+            weights,
             np.asarray(jaw.pivot, dtype=np.float64),
             axis / np.linalg.norm(axis),
             jaw.max_open_deg,
+            levels.astype(np.float64),
+            level_of.astype(np.intp),
         )
 
-    def rotate(self, points: np.ndarray, angle_deg: float, weights: np.ndarray | None = None) -> np.ndarray:
-        """(N, 3) points rotated about the jaw axis by ``angle_deg * weights`` each (Rodrigues, per point)."""
-        w = np.ones(len(points)) if weights is None else weights
-        rotated = rotate_weighted(points - self.pivot, self.axis, np.radians(angle_deg) * w)
-        return (rotated + self.pivot).astype(points.dtype, copy=False)
+    def rotate(self, points: np.ndarray, angle_deg: float) -> np.ndarray:
+        """(N, 3) points rotated rigidly about the jaw axis by ``angle_deg`` (teeth, chin parts)."""
+        return rotate_weighted(points, self.axis, np.full(len(points), np.radians(angle_deg)), self.pivot,
+                               dtype=points.dtype)
 
     def apply(self, skin: np.ndarray, angle_deg: float) -> None:
-        """Rotate the jaw skin of (V, 3) ``skin`` in place."""
+        """Rotate the jaw skin of (V, 3) ``skin`` in place, each vertex by ``angle_deg`` times its weight."""
         if angle_deg == 0.0 or len(self.vertices) == 0:
             return
-        skin[self.vertices] = self.rotate(skin[self.vertices], angle_deg, self.weights)
+        flat = skin.reshape(-1) if skin.flags.c_contiguous else None
+        if flat is None:
+            skin[self.vertices] = self._turn(skin[self.vertices], angle_deg, skin.dtype)
+            return
+        # take/put on the flat buffer: (V, 3) fancy indexing costs 5-15x more here at 25k rows.
+        picked = flat.take(self._flat_index).reshape(-1, 3)
+        np.put(flat, self._flat_index, self._turn(picked, angle_deg, skin.dtype).reshape(-1), mode="clip")
+
+    def _turn(self, points: np.ndarray, angle_deg: float, dtype) -> np.ndarray:
+        return rotate_weighted(points, self.axis, np.radians(angle_deg) * self.levels, self.pivot, dtype=dtype,
+                               index=self.level_of)
+
+    @property
+    def _flat_index(self) -> np.ndarray:
+        """(3K,) intp: the jaw vertices' x, y, z positions in a flattened (V, 3) array."""
+        cached = self.__dict__.get("_flat")
+        if cached is None:
+            cached = (self.vertices.astype(np.intp)[:, None] * 3 + np.arange(3)).ravel()
+            object.__setattr__(self, "_flat", cached)  # a cache on a frozen dataclass
+        return cached

@@ -18,6 +18,8 @@ if TYPE_CHECKING:  # scipy is imported when a normal computation is compiled (ba
 
 #: Below this many triangles a second thread costs more than it saves.
 THREAD_MIN_TRIANGLES = 40_000
+#: Above this share of moved vertices a frame recomputes every normal (the subsets' gathers cost more).
+INCREMENTAL_MAX_MOVED = 0.4
 _TINY = np.float32(1e-30)
 
 
@@ -68,7 +70,12 @@ class VertexNormals:
     (``take`` on a contiguous plane is several times faster than gathering (T, 3, 3) rows), unit face
     normals from them, one incidence product per axis, and the normalisation. Large meshes run as two
     halves on two threads (triangles, then vertex rows; numpy and scipy's kernel release the GIL).
-    Not to be called from two threads at once (the buffers are shared).
+
+    Frame to frame an expression moves part of the face: a call where at most
+    ``INCREMENTAL_MAX_MOVED`` of the vertices moved (exact comparison with the last call's) recomputes
+    only the faces around them and the vertices of those faces, by the same float32 operations in the
+    same order, so the result is bit for bit that of a full computation. Not to be called from two
+    threads at once (the buffers are shared).
     """
 
     def __init__(self, n_vertices: int, triangles: np.ndarray, skin: SkinTopology | None = None, creases=(),
@@ -85,7 +92,9 @@ class VertexNormals:
             threads = 2 if T >= THREAD_MIN_TRIANGLES and (os.cpu_count() or 1) >= 2 else 1
         self.threads = threads if _csr_matvec is not None else 1
         corners = [np.ascontiguousarray(self.triangles[:, k], dtype=np.intp) for k in range(3)]
+        self._corners = corners
         self._planes = np.empty((3, V), dtype=np.float32)
+        self._fresh = False  # the buffers hold the last call's vertices, face and vertex normals
         self._face = np.empty((3, T), dtype=np.float32)  # unit face normals, one plane per axis
         self._summed = np.empty((3, V), dtype=np.float32)
         tri_cuts = np.linspace(0, T, self.threads + 1).astype(int)
@@ -105,12 +114,59 @@ class VertexNormals:
         v = np.asarray(vertices, dtype=np.float32)
         if out is None:
             out = np.empty((self.matrix.shape[0], 3), dtype=np.float32)
-        np.copyto(self._planes, v.T)
-        self._run(self._face_normals)
-        self._run(self._vertex_normals)
+        moved = self._moved(v)
+        self._fresh = False  # until this call has finished (an exception leaves the buffers mixed)
+        if moved is None:
+            for k in range(3):
+                self._planes[k] = v[:, k]
+            self._run(self._face_normals)
+            self._run(self._vertex_normals)
+        elif len(moved):
+            self._update(v, moved)
+        self._fresh = True
         for k in range(3):  # column by column: ~5x faster than copying the transposed (3, V) at once
             out[:, k] = self._summed[k]
         return out
+
+    def _moved(self, v: np.ndarray) -> np.ndarray | None:
+        """(M,) indices of the vertices that differ from the last call's, or None: recompute all."""
+        if not self._fresh or v.shape != (self._planes.shape[1], 3) or not len(self.triangles):
+            return None
+        moved = np.not_equal(self._planes[0], v[:, 0])
+        for k in (1, 2):
+            moved |= np.not_equal(self._planes[k], v[:, k])
+        idx = np.flatnonzero(moved)
+        return None if len(idx) > INCREMENTAL_MAX_MOVED * len(moved) else idx
+
+    def _update(self, v: np.ndarray, moved: np.ndarray) -> None:
+        """Recompute the faces around the ``moved`` vertices and the vertices of those faces.
+
+        np.take/np.put throughout: numpy's fancy indexing costs several times more at these sizes.
+        """
+        V = self._planes.shape[1]
+        for k in range(3):
+            np.put(self._planes[k], moved, np.take(v[:, k], moved), mode="clip")
+        hit = np.zeros(V, dtype=bool)
+        np.put(hit, moved, True)
+        a, b, c = self._corners
+        tri_hit = np.take(hit, a)
+        tri_hit |= np.take(hit, b)
+        tri_hit |= np.take(hit, c)
+        tris = np.flatnonzero(tri_hit)
+        part = dict(corners=[np.take(x, tris) for x in self._corners], work=np.empty((7, len(tris)), dtype=np.float32))
+        face = np.empty((3, len(tris)), dtype=np.float32)
+        self._face_normals(part, face)
+        for k in range(3):
+            np.put(self._face[k], tris, face[k], mode="clip")
+        hit.fill(False)
+        for x in part["corners"]:
+            np.put(hit, x, True, mode="clip")
+        rows = np.flatnonzero(hit)
+        band = self.matrix[rows]  # scipy keeps each row's column order: the sums are the full call's
+        summed = np.zeros((3, len(rows)), dtype=np.float32)
+        self._vertex_normals(dict(band=band, norm=np.empty((2, len(rows)), dtype=np.float32)), summed)
+        for k in range(3):
+            np.put(self._summed[k], rows, summed[k], mode="clip")
 
     def _run(self, stage) -> None:
         if self.threads == 1:
@@ -123,10 +179,11 @@ class VertexNormals:
         for job in jobs:
             job.result()
 
-    def _face_normals(self, part) -> None:
+    def _face_normals(self, part, face: np.ndarray | None = None) -> None:
+        """Unit normals of ``part``'s triangles into their columns of the face planes (or into ``face``)."""
         a, b, c = part["corners"]
         ux, uy, uz, wx, wy, wz, tmp = part["work"]
-        fx, fy, fz = self._face[:, part["tris"]]
+        fx, fy, fz = self._face[:, part["tris"]] if face is None else face
         # u = b - a, w = c - a per axis (corner a's gather lands in the face plane, free until the cross).
         # mode="clip": the indices were checked once (the mesh's); "raise" with out= buffers the
         # result to stay atomic, a third slower.
@@ -149,10 +206,12 @@ class VertexNormals:
         for f in (fx, fy, fz):
             f /= tmp
 
-    def _vertex_normals(self, part) -> None:
-        band, rows = part["band"], part["rows"]
-        summed = self._summed[:, rows]
-        summed.fill(0.0)
+    def _vertex_normals(self, part, summed: np.ndarray | None = None) -> None:
+        """Unit vertex normals of ``part``'s rows of the matrix into the summed planes (or into ``summed``, zeroed)."""
+        band = part["band"]
+        if summed is None:
+            summed = self._summed[:, part["rows"]]
+            summed.fill(0.0)
         for k in range(3):
             if self._matvec is None:  # pragma: no cover - a scipy without the private module
                 summed[k] = band @ self._face[k]

@@ -76,6 +76,8 @@ class Rig:
         self._compile_muscles(actuator_kinds)
         self.jaw = JawRig.compile(face.jaw, self.mesh.skin) if face.jaw is not None else None
         self._neck_weights = neck_weights(self.mesh, face)
+        # Few distinct weights (one per lattice row, about): a head turn takes that many cosines.
+        self._neck_levels, self._neck_level_of = np.unique(self._neck_weights, return_inverse=True)
         self._compile_aus(aus)
         self._parts_by_attach = {}
         for p in self.mesh.parts:
@@ -296,12 +298,14 @@ class Rig:
             R = Rotation.from_euler("YXZ", [hy, -hp, -hr], degrees=True).as_matrix()
             axis, angle = rotation_axis_angle(R)
             pivot = np.asarray(self.face.neck.pivot)
-            w = self._neck_weights
             # Above the neck pivot the head moves rigidly; below it the neck bends, turning each point
             # by its share of the angle, so the lattice's last row (the neck's cut) stays in place.
-            moved = rotate_weighted(out.astype(np.float64) - pivot, axis, angle * w) + pivot
-            moved += w[:, None] * (R @ np.array([0.0, 0.0, forward]))
-            out[:] = moved.astype(np.float32)
+            moved = rotate_weighted(out, axis, angle * self._neck_levels, pivot, index=self._neck_level_of)
+            if forward:
+                shift = R @ np.array([0.0, 0.0, forward])
+                for k in range(3):  # plane by plane, as in rotate_weighted
+                    moved[:, k] += self._neck_weights * shift[k]
+            out[:] = moved
         return out
 
     def solve(self, intensities: dict[AURef, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:

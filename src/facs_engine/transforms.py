@@ -52,14 +52,34 @@ def rotation_axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
     return rotvec / angle, angle
 
 
-def rotate_weighted(points: np.ndarray, axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """(N, 3) points (relative to the pivot) each turned by its own angle (N,) radians about a unit axis.
+def rotate_weighted(points: np.ndarray, axis: np.ndarray, angles: np.ndarray, pivot: np.ndarray | None = None,
+                    dtype=np.float64, index: np.ndarray | None = None) -> np.ndarray:
+    """(N, 3) points each turned by its own angle (radians) about a unit axis through ``pivot`` (3,).
 
-    Rodrigues' formula, vectorised: per frame this runs over every skin point, where building N
-    scipy Rotations would cost several times more.
+    ``angles`` is (N,), or with ``index`` (N,) int, the (M,) distinct angles that ``index`` picks
+    from (a rig's weights take few distinct values: the cosines are then M, not N). Without ``pivot``
+    the points are relative to it already. Rodrigues' formula on three contiguous coordinate planes:
+    per frame this runs over tens of thousands of skin points, where (N, 3) arrays with a broadcast
+    inner dimension of 3 (``np.cross``, ``v[:, None] * k``) cost 5-10x more here, and N scipy
+    Rotations more still. Arithmetic in float64; the result in ``dtype``.
     """
-    k = np.asarray(axis, dtype=np.float64)
-    theta = np.asarray(angles, dtype=np.float64)[:, None]
+    kx, ky, kz = (float(a) for a in np.asarray(axis, dtype=np.float64).ravel())
+    theta = np.asarray(angles, dtype=np.float64).ravel()
     cos, sin = np.cos(theta), np.sin(theta)
-    # (points @ k)[:, None] * k, not np.outer: the same numbers, and np.outer took 6 ms at 10k points here.
-    return points * cos + np.cross(k, points) * sin + (points @ k)[:, None] * k * (1.0 - cos)
+    if index is not None:
+        cos, sin = cos[index], sin[index]
+    origin = (0.0, 0.0, 0.0) if pivot is None else tuple(float(a) for a in np.asarray(pivot).ravel())
+    x, y, z = (points[:, k].astype(np.float64) for k in range(3))
+    for p, o in zip((x, y, z), origin):
+        if o:
+            p -= o
+    along = kx * x + ky * y + kz * z  # (p . k) (1 - cos): the part along the axis that stays
+    along *= 1.0 - cos
+    out = np.empty((len(x), 3), dtype=dtype)
+    for k, (p, cross, kk) in enumerate(((x, ky * z - kz * y, kx), (y, kz * x - kx * z, ky), (z, kx * y - ky * x, kz))):
+        cross *= sin
+        cross += p * cos
+        cross += kk * along
+        cross += origin[k]
+        out[:, k] = cross
+    return out

@@ -6,6 +6,9 @@ blocks beyond that, which also bounds the memory the waiting chunks hold. The fi
 the ones queued after it (their files stay as they were) and is raised by the next ``submit`` or by
 :meth:`WriteBehind.drain`; a write's ``done`` callback runs on the caller's thread once it has
 succeeded, in order, so a back end lists a file only when it is whole on disk.
+
+A chunk may be a :class:`~concurrent.futures.Future` of bytes (text still being computed on another
+thread): the write waits for it, and its exception fails the write like an I/O error would.
 """
 
 from __future__ import annotations
@@ -33,8 +36,8 @@ class WriteBehind:
         self._pending: deque[tuple[Future, Callable[[], None] | None]] = deque()
         self._failed = threading.Event()
 
-    def submit(self, path: str | os.PathLike, chunks: Iterable[Buffer], done: Callable[[], None] | None = None) -> None:
-        """Queue the write of ``chunks`` (kept as they are: do not change them) to ``path``."""
+    def submit(self, path: str | os.PathLike, chunks: Iterable[Buffer | Future], done: Callable[[], None] | None = None) -> None:
+        """Queue the write of ``chunks`` (kept as they are: do not change them; futures are waited for) to ``path``."""
         while len(self._pending) >= self.depth:
             self._finish_oldest()
         self._pending.append((self._pool.submit(self._write, path, list(chunks)), done))
@@ -61,6 +64,7 @@ class WriteBehind:
         if self._failed.is_set():
             raise SkippedWrite(str(path))
         try:
+            chunks = [c.result() if isinstance(c, Future) else c for c in chunks]
             return write_atomic(path, chunks, fsync=self.fsync)
         except BaseException:
             self._failed.set()

@@ -57,8 +57,8 @@ def _digits(n: np.ndarray, width: int) -> np.ndarray:
     rest = flat
     for g in range(groups - 1, 0, -1):
         rest, low = np.divmod(rest, 10000)
-        packed[:, g] = _LUT4_U32[low]
-    packed[:, 0] = _LUT4_U32[rest]
+        packed[:, g] = np.take(_LUT4_U32, low)  # take: fancy indexing costs several times more
+    packed[:, 0] = np.take(_LUT4_U32, rest)
     chars = packed.view(np.uint8).reshape(flat.size, 4 * groups)[:, 4 * groups - width :]
     return chars.reshape(n.shape + (width,))
 
@@ -85,7 +85,15 @@ def _template(prefix: bytes, line_w: int) -> np.ndarray:
 def _grid(template: np.ndarray, rows: int) -> tuple[np.ndarray, np.ndarray]:
     """(rows, W) uint8 lines filled with ``template``, and the (rows, W) keep-mask, all True."""
     grid = np.empty((rows, len(template)), dtype=np.uint8)
-    grid[:] = template
+    # Doubling copies of the first row: broadcasting a short row over many is ~10x slower in numpy.
+    flat = grid.reshape(-1)
+    w = len(template)
+    flat[:w] = template
+    done = w
+    while done < flat.size:
+        n = min(done, flat.size - done)
+        flat[done : done + n] = flat[:n]
+        done += n
     return grid, np.ones((rows, len(template)), dtype=bool)
 
 
@@ -115,17 +123,18 @@ def format_lines(prefix: bytes, values: np.ndarray, precision: int, block_rows: 
     for a in range(0, len(values), block_rows):
         laid = _row_grid(prefix, values[a : a + block_rows], precision)
         if laid is not None:
-            grid, keep = laid
+            grid, keep, lengths = laid
             offsets = np.zeros(len(grid) + 1, dtype=np.int64)
-            np.cumsum(np.count_nonzero(keep, axis=1), out=offsets[1:])
+            np.cumsum(lengths, out=offsets[1:])
             parts.append((grid[keep], offsets))
     if not parts:
         return np.zeros(0, dtype=np.uint8), np.zeros(1, dtype=np.int64)
     return parts[0] if len(parts) == 1 else join_lines(parts)
 
 
-def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.ndarray, np.ndarray] | None:
-    """The fixed-width byte grid of :func:`format_rows`' lines and its keep-mask (None for no rows)."""
+def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The fixed-width byte grid of :func:`format_rows`' lines, its keep-mask and the (rows,) int64 line
+    lengths (None for no rows)."""
     x = np.asarray(values, dtype=np.float64)
     if x.ndim != 2:
         raise ValueError(f"expected a 2-D array, got shape {x.shape}")
@@ -155,9 +164,13 @@ def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.nda
         template[b : b + 3] = (ord(" "), ord("-"), ord("0"))
         template[b + 2 + dint] = ord(".")
     grid, keep = _grid(template, rows)
+    # Each line's length: the full width less the bytes dropped, which only the sign and leading-zero
+    # columns can drop (summing those few columns beats count_nonzero over the whole mask, 10x).
+    lengths = np.full(rows, line_w - k * dint, dtype=np.int64)
     for c in range(k):
         b = pw + c * fw
         np.less(s[:, c], 0, out=keep[:, b + 1])
+        lengths += keep[:, b + 1]
         col = digits[:, c]
         for j in range(dint):
             grid[:, b + 2 + j] = col[:, j]
@@ -165,7 +178,8 @@ def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.nda
             grid[:, b + 3 + dint + j] = col[:, dint + j]
         for j in range(dint - 1):  # leading zeros of the integer part (its last digit always shows)
             np.greater_equal(n[:, c], _POW10[p + dint - 1 - j], out=keep[:, b + 2 + j])
-    return grid, keep
+            lengths += keep[:, b + 2 + j]
+    return grid, keep, lengths
 
 
 def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: bytes = b"//") -> tuple[np.ndarray, np.ndarray]:

@@ -55,7 +55,8 @@ class RowText:
         edges = np.flatnonzero(changed[1:] != changed[:-1]) + 1
         if len(rows) > MAX_CHANGED * len(x) or len(edges) > MAX_RUNS_PER_ROW * len(x):
             return self._all(x)
-        new_text, new_offsets = format_lines(self.prefix, x[rows], self.precision)
+        # take/put rather than fancy indexing: several times faster at these sizes
+        new_text, new_offsets = format_lines(self.prefix, np.take(x, rows, axis=0), self.precision)
         starts = np.r_[0, edges]
         ends = np.r_[edges, len(x)]
         is_new = changed[starts]
@@ -67,7 +68,7 @@ class RowText:
         sources = (self._text, new_text)
         pieces = [sources[n][a:b] for n, a, b in zip(is_new.tolist(), lo.tolist(), hi.tolist())]
         lengths = np.diff(self._offsets)
-        lengths[rows] = np.diff(new_offsets)
+        np.put(lengths, rows, np.diff(new_offsets))
         offsets = np.zeros(len(x) + 1, dtype=np.int64)
         np.cumsum(lengths, out=offsets[1:])
         self._remember(x, np.concatenate(pieces), offsets)
