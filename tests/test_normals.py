@@ -108,7 +108,7 @@ def test_two_threads_and_a_reused_output_give_the_same_normals(lattice, threads)
                 np.testing.assert_allclose(got[v], _expected_plain(moved, topo.triangles, v)[0], atol=1e-5)
 
 
-@pytest.mark.parametrize("share", [0.05, 0.3, 0.9])
+@pytest.mark.parametrize("share", [0.05, 0.2, 0.9])
 def test_a_partly_moved_frame_gives_the_full_computation_bit_for_bit(lattice, share):
     """Where few vertices moved only their faces' normals are recomputed; more than
     INCREMENTAL_MAX_MOVED recomputes all. Either way the result is a fresh object's, exactly."""

@@ -18,8 +18,9 @@ if TYPE_CHECKING:  # scipy is imported when a normal computation is compiled (ba
 
 #: Below this many triangles a second thread costs more than it saves.
 THREAD_MIN_TRIANGLES = 40_000
-#: Above this share of moved vertices a frame recomputes every normal (the subsets' gathers cost more).
-INCREMENTAL_MAX_MOVED = 0.4
+#: Above this share of moved vertices a frame recomputes every normal: the subsets' gathers and scatters
+#: cost about what they save (on the smile, 29 % moved: 4.0 against 4.9 ms a frame; a synthetic third: no gain).
+INCREMENTAL_MAX_MOVED = 0.25
 _TINY = np.float32(1e-30)
 
 
@@ -94,6 +95,7 @@ class VertexNormals:
         corners = [np.ascontiguousarray(self.triangles[:, k], dtype=np.intp) for k in range(3)]
         self._corners = corners
         self._planes = np.empty((3, V), dtype=np.float32)
+        self._spare = np.empty((3, V), dtype=np.float32)
         self._fresh = False  # the buffers hold the last call's vertices, face and vertex normals
         self._face = np.empty((3, T), dtype=np.float32)  # unit face normals, one plane per axis
         self._summed = np.empty((3, V), dtype=np.float32)
@@ -114,38 +116,40 @@ class VertexNormals:
         v = np.asarray(vertices, dtype=np.float32)
         if out is None:
             out = np.empty((self.matrix.shape[0], 3), dtype=np.float32)
-        moved = self._moved(v)
+        moved = self._take_planes(v)
         self._fresh = False  # until this call has finished (an exception leaves the buffers mixed)
         if moved is None:
-            for k in range(3):
-                self._planes[k] = v[:, k]
             self._run(self._face_normals)
             self._run(self._vertex_normals)
         elif len(moved):
-            self._update(v, moved)
+            self._update(moved)
         self._fresh = True
         for k in range(3):  # column by column: ~5x faster than copying the transposed (3, V) at once
             out[:, k] = self._summed[k]
         return out
 
-    def _moved(self, v: np.ndarray) -> np.ndarray | None:
-        """(M,) indices of the vertices that differ from the last call's, or None: recompute all."""
-        if not self._fresh or v.shape != (self._planes.shape[1], 3) or not len(self.triangles):
+    def _take_planes(self, v: np.ndarray) -> np.ndarray | None:
+        """Copy (V, 3) ``v`` into the coordinate planes; (M,) indices of the vertices that differ from the
+        last call's, or None: recompute all. (The new planes go to a spare buffer first, so the comparison
+        runs on contiguous planes.)"""
+        spare = self._spare
+        for k in range(3):  # column by column: ~5x faster than copying the transposed (3, V) at once
+            spare[k] = v[:, k]
+        old, self._planes, self._spare = self._planes, spare, self._planes
+        if not self._fresh or not len(self.triangles):
             return None
-        moved = np.not_equal(self._planes[0], v[:, 0])
+        moved = np.not_equal(old[0], spare[0])
         for k in (1, 2):
-            moved |= np.not_equal(self._planes[k], v[:, k])
+            moved |= np.not_equal(old[k], spare[k])
         idx = np.flatnonzero(moved)
         return None if len(idx) > INCREMENTAL_MAX_MOVED * len(moved) else idx
 
-    def _update(self, v: np.ndarray, moved: np.ndarray) -> None:
+    def _update(self, moved: np.ndarray) -> None:
         """Recompute the faces around the ``moved`` vertices and the vertices of those faces.
 
         np.take/np.put throughout: numpy's fancy indexing costs several times more at these sizes.
         """
         V = self._planes.shape[1]
-        for k in range(3):
-            np.put(self._planes[k], moved, np.take(v[:, k], moved), mode="clip")
         hit = np.zeros(V, dtype=bool)
         np.put(hit, moved, True)
         a, b, c = self._corners
