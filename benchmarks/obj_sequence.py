@@ -15,7 +15,9 @@ Runs alternate (floor, render, floor, render, ...) after ``sync`` so that neithe
 dirty pages; the best of REPEATS counts, and the ratio is render / floor of the best runs (also the
 median of the per-pair ratios). Goals: render <= 6 s and <= 2.5x the floor. The machine's load
 (``os.getloadavg``) is printed before and after: on a shared machine the wall figures move with it,
-the CPU figures much less.
+the CPU figures much less. Then where the time goes: a three-frame render of the same face (the
+start-up: imports, library, rig, the face block's text), and the render with ``--set threads=1`` (no
+write-behind, no normals stage), for goal 5's scaling.
 """
 
 from __future__ import annotations
@@ -140,6 +142,19 @@ def main(argv: list[str] | None = None) -> None:
               f"{statistics.median(pair):.2f}); goal <= {GOAL_RATIO}")
         print(f"end to end vs goal {GOAL_SECONDS:g} s: {best_run[0] / GOAL_SECONDS:.2f} of it; "
               f"{best_run[0] / args.frames * 1e3:.1f} ms per frame; {total / best_run[0] / 1e6:.0f} MB/s")
+        # Where the time goes: the start-up (a three-frame render of the same face), and one thread only.
+        one = tmp / "bench_3.yaml"
+        one.write_text(TIMELINE.format(frames=3, first=repr(1 / 24), second=repr(1 / 24)))
+        starts = [timed_child([*cli(), "render", str(one), *render_cmd[5:], str(tmp / f"one_{k}")])
+                  for k in range(max(2, args.repeats))]
+        start = min(starts)
+        print(f"three frames (start-up): best {start[0]:6.2f} s wall, {start[1]:6.2f} s CPU; so "
+              f"{(best_run[0] - start[0]) / max(1, args.frames - 3) * 1e3:.1f} ms per further frame")
+        os.sync()
+        single = timed_child([*render_cmd, str(tmp / "single"), "--set", "threads=1"])
+        shutil.rmtree(tmp / "single")
+        print(f"threads=1 (no write-behind, no normals stage): {single[0]:6.2f} s wall, {single[1]:6.2f} s CPU; "
+              f"2+ threads are {single[0] / best_run[0]:.2f}x faster")
     finally:
         if args.keep is None:
             shutil.rmtree(tmp, ignore_errors=True)
