@@ -241,3 +241,53 @@ def test_python_dash_m_imports_no_module_from_the_current_folder(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "from entry point obj = facs_engine_plugins.hooks.obj" in r.stdout
     assert not (tmp_path / "marker").exists()
+
+
+class LazyPlugin:
+    """Registers back ends by path: nothing is imported until one is used."""
+
+    def __init__(self, path, name):
+        self.path, self.name = path, name
+
+    @hookimpl
+    def register_backends(self, register):
+        register(self.path, name=self.name)
+
+
+@pytest.mark.parametrize("path, name, error", [
+    ("test_plugins:Recorder", "recorder", None),
+    ("test_plugins:Recorder", "other", "is named 'recorder', registered as 'other'"),
+    ("no_such_module_xyz:Thing", "thing", "failed to import no_such_module_xyz:Thing: ModuleNotFoundError"),
+    ("test_plugins:Missing", "missing", "AttributeError"),
+])
+def test_a_backend_registered_by_path_is_imported_when_used(path, name, error):
+    p = Plugins(entry_points=False)
+    p.register(LazyPlugin(path, name), source="lazy test plugin")
+    reg = p.backends()[name]
+    assert reg.target == path and reg.source == "lazy test plugin"
+    if error is None:
+        assert reg.cls is Recorder
+    else:
+        with pytest.raises(FacsError, match=error):
+            reg.cls
+
+
+def test_a_path_needs_a_name_and_a_colon():
+    for path, name in (("test_plugins:Recorder", None), ("test_plugins.Recorder", "recorder")):
+        p = Plugins(entry_points=False)
+        p.register(LazyPlugin(path, name))
+        with pytest.raises(FacsError, match="needs a 'module:Class' path and a name="):
+            p.backends()
+
+
+def test_an_obj_render_imports_no_other_back_end(tmp_path):
+    import subprocess
+    import sys
+
+    code = ("import sys; from facs_engine.cli import main; "
+            f"rc = main(['render', 'AU12', '--backend', 'obj', '--quiet', '--out', {str(tmp_path / 'o')!r}]); "
+            "print(sorted(m for m in sys.modules if m.startswith('facs_engine_plugins.') and 'hooks' not in m))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    loaded = eval(out.strip().splitlines()[-1])
+    assert "facs_engine_plugins.obj_sequence" in loaded
+    assert not {"facs_engine_plugins.gltf_backend", "facs_engine_plugins.viewer", "facs_engine_plugins.headless"} & set(loaded)

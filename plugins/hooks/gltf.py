@@ -5,6 +5,4 @@ from facs_engine.hookspecs import hookimpl
 
 @hookimpl
 def register_backends(register):
-    from ..gltf_backend import GltfBackend
-
-    register(GltfBackend)
+    register("facs_engine_plugins.gltf_backend:GltfBackend", name="gltf")  # imported when used

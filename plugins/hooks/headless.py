@@ -5,6 +5,4 @@ from facs_engine.hookspecs import hookimpl
 
 @hookimpl
 def register_backends(register):
-    from ..headless import Headless
-
-    register(Headless)
+    register("facs_engine_plugins.headless:Headless", name="headless")  # imported when used

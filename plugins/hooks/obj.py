@@ -5,6 +5,4 @@ from facs_engine.hookspecs import hookimpl
 
 @hookimpl
 def register_backends(register):
-    from ..obj_sequence import ObjSequence
-
-    register(ObjSequence)
+    register("facs_engine_plugins.obj_sequence:ObjSequence", name="obj")  # imported when used

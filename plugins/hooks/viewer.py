@@ -5,9 +5,7 @@ from facs_engine.hookspecs import hookimpl
 
 @hookimpl
 def register_backends(register):
-    from ..viewer import ViewerBackend
-
-    register(ViewerBackend)
+    register("facs_engine_plugins.viewer:ViewerBackend", name="viewer")  # imported when used
 
 
 def _view(args) -> int:

@@ -15,9 +15,10 @@ hookimpl = pluggy.HookimplMarker("facs_engine")
 
 @hookspec
 def register_backends(register):
-    """Register output back ends: call ``register(BackendClass)`` for each.
+    """Register output back ends: call ``register(BackendClass)``, or ``register("pkg.module:Class", name=...)`` to import it only when used.
 
-    Called when back ends are listed or one is used, never for ``--help``: import the classes here.
+    Called when back ends are listed or one is used, never for ``--help``: import the classes here
+    (or name them by path: a render imports only the back end it uses).
     """
 
 

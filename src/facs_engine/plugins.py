@@ -12,6 +12,7 @@ listed or one is used (``facs_engine_plugins.hooks`` does this for the built-in 
 
 from __future__ import annotations
 
+import functools
 import importlib
 import importlib.metadata
 import importlib.util
@@ -68,10 +69,28 @@ def installed_entry_points(group: str) -> list[tuple[importlib.metadata.EntryPoi
 
 @dataclass(frozen=True)
 class Registered:
-    """A registered class and where it came from (for ``facs-engine backends``)."""
+    """A registered class (or the ``"module:Class"`` path it is imported from when first used) and
+    where it came from (for ``facs-engine backends``)."""
 
-    cls: type
+    target: type | str
     source: str
+    name: str = ""
+
+    @functools.cached_property
+    def cls(self) -> type:
+        """The class; a path is imported now (a failure is a FacsError naming the plugin)."""
+        if not isinstance(self.target, str):
+            return self.target
+        module_name, _, attr = self.target.partition(":")
+        try:
+            cls = getattr(importlib.import_module(module_name), attr)
+        except Exception as exc:
+            raise FacsError(f"{self.name!r} ({self.source}) failed to import {self.target}: "
+                            f"{type(exc).__name__}: {exc}") from None
+        if getattr(cls, "name", None) != self.name:
+            raise FacsError(f"{self.source}: {self.target} is named {getattr(cls, 'name', None)!r}, "
+                            f"registered as {self.name!r}")
+        return cls
 
 
 class Plugins:
@@ -139,11 +158,16 @@ class Plugins:
         for impl in hook.get_hookimpls():
             source = self._sources.get(impl.plugin_name, impl.plugin_name)
 
-            def register(cls: type, _source: str = source) -> None:
+            def register(cls: type | str, name: str | None = None, _source: str = source) -> None:
+                if isinstance(cls, str):  # "module:Class", imported when used
+                    if ":" not in cls or not isinstance(name, str) or not name:
+                        raise FacsError(f"{_source}: register({cls!r}) needs a 'module:Class' path and a name=")
+                    found[name] = Registered(cls, _source, name)
+                    return
                 key = getattr(cls, "name", None)
                 if not isinstance(key, str) or not key:
                     raise FacsError(f"{_source}: registered class {cls!r} has no 'name'")
-                found[key] = Registered(cls, _source)
+                found[key] = Registered(cls, _source, key)
 
             impl.function(register=register)
         return found

@@ -24,6 +24,8 @@ def axis_angle_matrix(axis: np.ndarray, angle: float) -> np.ndarray:
 
 def euler_matrix(degrees: tuple[float, float, float]) -> np.ndarray:
     """(3, 3) rotation about x, then y, then z (fixed axes, degrees): R = Rz @ Ry @ Rx."""
+    if not any(degrees):  # most placements turn nothing: skip scipy.spatial's import (0.14-0.23 s)
+        return np.eye(3)
     from scipy.spatial.transform import Rotation
 
     return Rotation.from_euler("xyz", degrees, degrees=True).as_matrix()
