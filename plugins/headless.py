@@ -46,7 +46,9 @@ from .gl import HEADLESS_PACKAGES, unavailable_reason
 from .gl.settings import RenderSettings
 from .png import write_png
 
-#: Images in flight (being encoded or waiting for an encoder): bounds memory while GL runs ahead.
+#: Images in flight (being encoded or waiting for an encoder), at least: bounds memory while GL runs
+#: ahead. With more PNG encoder threads the ring has two more images than encoders, so that on many
+#: cores every encoder has a frame (each PNG is one zlib stream, compressed on one thread).
 RING_SIZE = 6
 
 
@@ -228,10 +230,10 @@ class Headless(Backend):
         self._mp4_name = f"{_safe_name(info.name)}.mp4" if o.mp4 else None
         self._write_manifest(complete=False, error="the run has not finished (or was killed)")
         FrameFiles(self.out, o.prefix, "png", info.frame_count).remove_temp(["*.mp4", MANIFEST])
-        self._ring = ImageRing((o.height, o.width, 3))
+        workers = (o.threads or os.cpu_count() or 1) if o.png else 0
+        self._ring = ImageRing((o.height, o.width, 3), max(RING_SIZE, workers + 2))
         self._in_flight = None
         if o.png:
-            workers = o.threads or os.cpu_count() or 1
             self._pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="facs-png")
         if o.mp4:
             self._mp4 = Mp4Writer(self.out / f"{_safe_name(info.name)}.mp4", o.width, o.height, info.fps, o.crf,
