@@ -4,17 +4,23 @@
 #include "lighting.glsl"
 #include "appearance.glsl"
 #include "srgb.glsl"
+#define FOLDED (MAPPED == 0 && WRINKLES == 0)  // see gouraud.vert.glsl
 in vec3 v_front_d;
-in vec3 v_front_s;
 in vec3 v_back_d;
+#if !FOLDED
+in vec3 v_front_s;
 in vec3 v_back_s;
 in vec3 v_st;
+#endif
 #if WRINKLES
 in vec3 v_dd_s;
 in vec3 v_dd_t;
 #endif
 out vec4 f_color;
 void main() {
+#if FOLDED
+    vec3 c = max(gl_FrontFacing ? v_front_d : v_back_d, 0.0);
+#else
     vec3 albedo = skin_albedo(v_st.xy);
     vec3 d = v_front_d, s = v_front_s;
 #if WRINKLES  // a program of its own, drawn only where an active region can change the pixel
@@ -26,6 +32,7 @@ void main() {
     albedo *= 1.0 - w.z;
 #endif
     vec3 c = max(gl_FrontFacing ? albedo * d + s : albedo * v_back_d + v_back_s, 0.0);
+#endif
 #if ENCODE
     c = srgb_encode(c);
 #endif

@@ -3,6 +3,9 @@
 // is passed without the albedo (diffuse x albedo + specular) so the fragment shader can take the
 // albedo from the colour map, per pixel. ENCODE: see gouraud.frag.glsl. WRINKLES (the wrinkle
 // program): also how the vertex's diffuse light changes with the wrinkle's height gradient.
+// FOLDED (MAPPED 0, WRINKLES 0: the albedo is u_kd): v_front_d, v_back_d carry the whole colour
+// (u_kd x diffuse + specular; the same after interpolation) and the specular outputs are gone:
+// on llvmpipe every interpolated float costs every pixel.
 #include "lighting.glsl"
 uniform mat4 u_view;
 uniform mat4 u_proj;
@@ -10,11 +13,14 @@ uniform bool u_ortho;
 in vec3 in_pos;
 in vec4 in_nrm;  // xyz normal, w ambient occlusion
 in vec3 in_st;   // skin (s, t, side); zeros off the skin
+#define FOLDED (MAPPED == 0 && WRINKLES == 0)
 out vec3 v_front_d;
-out vec3 v_front_s;
 out vec3 v_back_d;
+#if !FOLDED
+out vec3 v_front_s;
 out vec3 v_back_s;
 out vec3 v_st;
+#endif
 #if WRINKLES
 in vec3 in_tan_s;  // dP/dsigma and dP/dt (skin_tangents.py): sigma = side * s; cm per texture unit
 in vec3 in_tan_t;
@@ -41,11 +47,19 @@ void main() {
     vec4 p = u_view * vec4(in_pos, 1.0);
     vec3 V = u_ortho ? vec3(0.0, 0.0, 1.0) : normalize(-p.xyz);
     vec3 N = safe_normal(mat3(u_view) * in_nrm.xyz, V);
-    light_terms(N, V, in_nrm.w, v_front_d, v_front_s);
-    light_terms(-N, V, in_nrm.w, v_back_d, v_back_s);
+    vec3 front_s, back_s;
+    light_terms(N, V, in_nrm.w, v_front_d, front_s);
+    light_terms(-N, V, in_nrm.w, v_back_d, back_s);
     v_back_d *= u_back;
-    v_back_s *= u_back;
+    back_s *= u_back;
+#if FOLDED
+    v_front_d = u_kd * v_front_d + front_s;
+    v_back_d = u_kd * v_back_d + back_s;
+#else
+    v_front_s = front_s;
+    v_back_s = back_s;
     v_st = in_st;
+#endif
 #if WRINKLES
     wrinkle_response(N, mat3(u_view) * in_tan_s, mat3(u_view) * in_tan_t, in_nrm.w, v_dd_s, v_dd_t);
 #endif
