@@ -192,6 +192,16 @@ def test_au28_rolls_the_red_of_the_lips_in(rig, renderer):
 
 
 @pytest.mark.gl
+@pytest.mark.parametrize("aus", [None, "AU23", "AU24"])
+def test_closed_lips_show_no_teeth(rig, renderer, aus):
+    """At rest (and pressed or tightened) the lips meet: no line of teeth between them in a front render."""
+    y = float(rig.landmark(rig.rest, "upper_lip_centre")[1])
+    shot = _shot(rig, renderer, aus, (0.0, y, 8.0), 3.0)
+    assert shot["lips"].sum() > 500  # the classifier sees the lips
+    assert shot["teeth"].sum() == 0
+
+
+@pytest.mark.gl
 def test_au25_shows_the_teeth(rig, renderer):
     y = float(rig.landmark(rig.rest, "upper_lip_centre")[1])
     rest = _shot(rig, renderer, None, (0.0, y, 8.0), 3.0)["teeth"].sum()

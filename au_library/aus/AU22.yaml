@@ -1,9 +1,10 @@
 schema_version: 1
 au: 22
 name: Lip Funneler
-description: "Orbicularis oris: the lips funnel outward, everted and pushed forward, the corners drawn in (marginal part extended, c > 0, with the incisivii); the lips part in a round opening (depressor labii inferioris, levator labii superioris)."
+description: "Orbicularis oris: the lips funnel forward, a little everted, the corners drawn in (incisivii, the marginal part extended c > 0, the ring tightened so only the middle opens); the lips part in a small round opening (depressor labii inferioris, a touch of levator labii superioris)."
 muscles:
-  orbicularis_oris_marginalis: 0.8
-  incisivii: -0.9
+  levator_labii_superioris: -0.04
+  orbicularis_oris: -0.7
+  orbicularis_oris_marginalis: 0.4
+  incisivii: -1.0
   depressor_labii_inferioris: -0.3
-  levator_labii_superioris: -0.18

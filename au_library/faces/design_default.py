@@ -328,9 +328,10 @@ def build_eye(P: np.ndarray) -> None:
 # Mouth fold: (dy, dz) from the lip contact point at the midline, and at the corner (a small ring)
 MOUTH_FOLD = ["lip_margin_upper", "mouth_u1", "mouth_u2", "mouth_back", "mouth_l2", "mouth_l1",
               "lip_margin_lower"]
-MOUTH_MID = [(0.04, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
-             (-0.04, -0.1)]
-_RING = [20, 65, 115, 180, -115, -65, -20]
+# the margins 0.02 mm apart at the midline: at rest the lips meet (no slit through to the teeth)
+MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
+             (-0.001, -0.1)]
+_RING = [4, 65, 115, 180, -115, -65, -4]
 MOUTH_CORNER = [(0.15 * math.sin(math.radians(a)), -0.22 + 0.15 * math.cos(math.radians(a))) for a in _RING]
 
 
@@ -350,6 +351,8 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
             # the inner lip behind the red is as tall as the red above it: it tapers with the outline
             k = {"mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
             dy = cor[0] + f * (k * mid[0] - cor[0])
+            if name in ("lip_margin_upper", "lip_margin_lower") and j < COL["mouth_corner"]:
+                dy = mid[0]  # the lips meet along the whole line, not only at the midline
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
 
@@ -458,9 +461,11 @@ def components(P: np.ndarray) -> dict:
     return {
         "eye": {"kind": "eye", "radius": R_EYE, "iris_radius": 0.6, "pupil_radius": 0.25,
                 "iris_color": [0.32, 0.42, 0.26], "place": {"translate": _r(EYE_C)}, "mirror": True},
-        # incisors 1.5 cm behind the lip contact, edges 1 mm below the lip line; lower ones edge to edge
+        # incisors 1.5 cm behind the lip contact, 8 mm of crown, their edges 1 mm above the lip line and the lower ones
+        # 2 mm below it (the rest position's freeway space): what a see-through pixel of the closed
+        # lips' contact line meets is the dark gap between the teeth, not a line of teeth
         "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
-                        "arch_depth": 1.3, "height": 1.0,
+                        "arch_depth": 1.3, "height": 0.8,
                         "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
         "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": 2.7,
                         "arch_depth": 1.0, "height": 0.9,
@@ -638,7 +643,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "block": lips, "params": {"semi_axes": [4.0, 2.0, 0.9], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
     mus["incisivii"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
-        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
+        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 1.0]}}
     for v in mus.values():
         v.setdefault("side", "bilateral")
     return mus
