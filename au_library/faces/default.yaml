@@ -437,20 +437,40 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       area: {kind: blob, center: [3.5, 23.5], sigma: [0.9, 1.4]}
       depth: 0.05
       darken: 0.3
-    crows_feet:   # AU6: lines fanning out from the outer eye corner
-      pattern: {kind: radial, center: [13.2, 18.0], angles_deg: [-38, 30], count: 5, inner: 1.0, outer: 3.0, width: 0.11}
-      depth: 0.06
-      darken: 0.35
+    crows_feet:   # AU6: a few uneven, branching lines from the outer eye corner, strongest near it
+      pattern:
+        kind: strokes
+        strokes:
+          - points: [[13.854, 18.0], [14.429, 17.7], [14.978, 17.3], [15.421, 17.5]]
+            width: [0.201, 0.201, 0.184, 0.206]
+            strength: [1.0, 0.8, 0.4, 0.0]
+          - points: [[13.976, 17.3], [14.429, 16.2], [14.868, 14.9], [15.158, 13.75]]
+            width: [0.098, 0.098, 0.086, 0.069]
+            strength: [0.8, 0.6, 0.3, 0.0]
+          - points: [[13.976, 18.7], [14.484, 19.65], [14.923, 21.1], [15.202, 22.6]]
+            width: [0.115, 0.115, 0.081, 0.058]
+            strength: [0.9, 0.7, 0.35, 0.0]
+          - points: [[14.099, 19.7], [14.429, 21.5], [14.703, 23.5]]
+            width: [0.063, 0.063, 0.058]
+            strength: [0.55, 0.35, 0.0]
+          - points: [[14.593, 17.6], [14.978, 18.6], [15.246, 19.2]]
+            width: [0.093, 0.093, 0.099]
+            strength: [0.5, 0.3, 0.0]
+          - points: [[14.484, 16.0], [14.868, 16.0], [15.158, 15.65]]
+            width: [0.225, 0.225, 0.147]
+            strength: [0.4, 0.25, 0.0]
+      depth: 0.03
+      darken: 0.32
     lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it
       pattern:
         kind: fold
         points: [[6.0, 23.2], [9, 23.5], [12.5, 23.1]]
         width: 0.22
         strength: [0.4, 1.0, 0.5]
-        bulge: 1.2
+        bulge: 0.5
         bulge_side: left
-        bulge_width: 0.6
-      depth: 0.08
+        bulge_width: 0.7
+      depth: 0.06
       darken: 0.2
     nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner
       pattern:

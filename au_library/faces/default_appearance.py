@@ -102,21 +102,23 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         f"      area: {{kind: blob, center: [{wing - 0.5}, {v('lid_cheek', 0.5)}], sigma: [0.9, 1.4]}}",
         "      depth: 0.05",
         "      darken: 0.3",
-        "    crows_feet:   # AU6: lines fanning out from the outer eye corner",
-        f"      pattern: {{kind: radial, center: [{oc + 0.2}, {v('socket_back')}], angles_deg: [-38, 30], count: 5,"
-        " inner: 1.0, outer: 3.0, width: 0.11}",
-        "      depth: 0.06",
-        "      darken: 0.35",
+        "    crows_feet:   # AU6: a few uneven, branching lines from the outer eye corner, strongest near it",
+        "      pattern:",
+        "        kind: strokes",
+        "        strokes:",
+        *_crows_feet(oc, v("socket_back")),
+        "      depth: 0.03",
+        "      darken: 0.32",
         "    lower_lid_bulge:   # AU6: the bulge under the lower lid, with the furrow below it",
         "      pattern:",
         "        kind: fold",
         "        points: " + pts((ic + 1.0, v("lid_cheek", 0.2)), (pupil, v("lid_cheek", 0.5)), (oc - 0.5, v("lid_cheek", 0.1))),
         "        width: 0.22",
         "        strength: [0.4, 1.0, 0.5]",
-        "        bulge: 1.2",
+        "        bulge: 0.5",   # a low roll: a steep one lights as a pale patch under the eye
         "        bulge_side: left",
-        "        bulge_width: 0.6",
-        "      depth: 0.08",
+        "        bulge_width: 0.7",
+        "      depth: 0.06",
         "      darken: 0.2",
         "    nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner",
         "      pattern:",
@@ -152,3 +154,52 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.3",
         "      darken: 0.45",
     ]
+
+
+#: Crow's feet drawn in cm from the outer canthus: (x lateral, y down) points and a strength per point
+#: (0 tapers a tip). Three main lines (level, rising, falling), a low one curving toward the cheek,
+#: two short branches; none starts at the canthus itself (the skin there folds into the lids).
+CROWS_FEET_CM = [
+    ([(0.35, 0.0), (0.8, -0.06), (1.3, -0.14), (1.8, -0.1)], [1.0, 0.8, 0.4, 0.0]),
+    ([(0.4, -0.14), (0.8, -0.36), (1.2, -0.62), (1.5, -0.85)], [0.8, 0.6, 0.3, 0.0]),
+    ([(0.4, 0.14), (0.85, 0.33), (1.25, 0.62), (1.55, 0.92)], [0.9, 0.7, 0.35, 0.0]),
+    ([(0.5, 0.34), (0.8, 0.7), (1.05, 1.1)], [0.55, 0.35, 0.0]),
+    ([(0.95, -0.08), (1.3, 0.12), (1.6, 0.24)], [0.5, 0.3, 0.0]),
+    ([(0.85, -0.4), (1.2, -0.4), (1.5, -0.47)], [0.4, 0.25, 0.0]),
+]
+#: the default lattice near the outer canthus: cm lateral at columns 13..16 on the eye line, and cm
+#: per row there (rows 14..22 of the eye band are ~0.2 cm apart outside the eye's columns)
+_CANTHUS_COL_CM = [(0.0, 0.0), (0.41, 1.0), (1.32, 2.0), (2.46, 3.0)]
+_ROW_CM = 0.2
+CROWS_FEET_HALF_WIDTH_CM = 0.045
+
+
+def _crows_feet(oc: int, v0: float) -> list[str]:
+    """YAML lines of the crow's feet strokes, converted from cm to (u, v) round the canthus
+    (column ``oc``, row ``v0``); each point's groove half-width is set so it is the same in cm
+    whatever the stroke's direction (a cell is ~0.9 cm wide but 0.2 cm tall here)."""
+    import numpy as np
+
+    xs, cs = zip(*_CANTHUS_COL_CM)
+
+    def uv(x, y):
+        return (oc + float(np.interp(x, xs, cs)), v0 + y / _ROW_CM)
+
+    out = []
+    for pts, strength in CROWS_FEET_CM:
+        P = [uv(x, y) for x, y in pts]
+        widths = []
+        for k in range(len(pts)):
+            a, b = (k - 1, k) if k else (0, 1)
+            (x0, y0), (x1, y1) = pts[a], pts[b]
+            su = (float(np.interp(max(x0, x1), xs, cs)) - float(np.interp(min(x0, x1), xs, cs))) / max(abs(x1 - x0), 1e-6)
+            M = np.array([su, 1.0 / _ROW_CM])  # cells per cm along u and v
+            t = np.array([x1 - x0, y1 - y0]) / np.hypot(x1 - x0, y1 - y0)
+            d = M * t  # the stroke's direction in (u, v)
+            n_uv = np.array([-d[1], d[0]]) / np.linalg.norm(d)
+            # a point 1 cm off the stroke (across it, in cm) lies this many cells off it in (u, v)
+            cells_per_cm = abs(float((M * np.array([-t[1], t[0]])) @ n_uv))
+            widths.append(round(CROWS_FEET_HALF_WIDTH_CM * cells_per_cm, 3))
+        coords = ", ".join(f"[{round(a, 3)}, {round(b, 3)}]" for a, b in P)
+        out += [f"          - points: [{coords}]", f"            width: {widths}", f"            strength: {strength}"]
+    return out

@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 # Tags that pydantic puts into error locations for discriminated unions; they are not keys of the data.
 _UNION_TAGS = {"goto", "hold", "apex", "name", "aus", "eye", "teeth", "function-after", "tagged-union"}
 # ... and of the appearance section's shapes and wrinkle patterns
-_UNION_TAGS |= {"outline", "band", "blob", "lines", "radial", "fold", "dimple", "bulge", "pits"}
+_UNION_TAGS |= {"outline", "band", "blob", "lines", "radial", "fold", "strokes", "dimple", "bulge", "pits"}
 
 
 @dataclass

@@ -46,6 +46,13 @@ APPEARANCE = {
             "area": {"kind": "blob", "center": [0, 6.5], "sigma": [0.5, 0.3]},
             "depth": 0.03,
         },
+        "strokes": {
+            "pattern": {"kind": "strokes", "strokes": [
+                {"points": [[4.0, 2.0], [4.6, 1.8], [5.2, 1.9]], "width": [0.05, 0.05, 0.04], "strength": [1.0, 0.6, 0.0]},
+                {"points": [[4.1, 2.3], [4.7, 2.8]], "width": 0.05, "strength": [0.8, 0.0]},
+            ]},
+            "depth": 0.04, "darken": 0.3,
+        },
         "dimple": {"pattern": {"kind": "dimple", "center": [2.8, 5.4], "sigma": [0.15, 0.3]}, "depth": 0.05},
         "bump": {"pattern": {"kind": "bulge", "center": [1.0, 3.0], "sigma": [0.2, 0.2]}, "depth": 0.05},
     },

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from facs_engine.appearance import bake_appearance, bake_color_map, bake_wrinkles, channel_names, pack_atlas
 from facs_engine.appearance.grid import TextureGrid, sample_bilinear
@@ -129,3 +130,16 @@ def test_colour_maps_follow_subdivision():
     assert set(kept) <= set(finer.lattice.row_params)
     assert finer.lattice.row_params[-1] == face.lattice.shape[0] - 1
     assert uv_domain(build_face_mesh(finer)) == uv_domain(coarse_mesh)
+
+
+def test_strokes_groove_along_each_stroke_and_taper_to_their_tips(app_face):
+    from facs_engine.appearance.wrinkles import region_field
+
+    region = app_face.appearance.wrinkles["strokes"]
+    h = lambda u, v: region_field(region, np.array([u], float), np.array([v], float))[0][0]  # noqa: E731
+    assert h(4.0, 2.0) == pytest.approx(-region.depth, rel=1e-3)  # the first stroke's strong start, full depth
+    assert h(4.6, 1.8) == pytest.approx(-0.6 * region.depth, rel=2e-2)  # its strength profile
+    assert abs(h(5.2, 1.9)) < 1e-3 * region.depth  # a strength-0 tip fades out
+    assert h(4.4, 2.55) == pytest.approx(-0.4 * region.depth, rel=2e-2)  # the second stroke, half-way to its tip
+    assert abs(h(4.6, 2.2)) < 1e-3 * region.depth  # between the strokes the skin is smooth
+    assert abs(h(4.0, 2.0 + 3 * 0.05)) < 0.02 * region.depth  # 3 half-widths off a stroke: nearly flat

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models.appearance import Appearance, Dimple, Fold, Lines, Pits, Radial, WrinkleRegion
+from ..models.appearance import Appearance, Dimple, Fold, Lines, Pits, Radial, Strokes, WrinkleRegion
 from ..uv import UVDomain
 from .grid import TextureGrid
 from .shapes import bounds, control_arclength, coverage, curve, gaussian, polyline_distance, smoothstep
@@ -91,6 +91,16 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
             end = np.exp(-0.5 * (past / bw) ** 2)
             h = h + pattern.bulge * k * end * np.exp(-0.5 * ((sd - 1.5 * w - bw) / bw) ** 2)
         return h.reshape(u.shape), g.reshape(u.shape)
+    if isinstance(pattern, Strokes):
+        pts = np.stack([u, v], -1).reshape(-1, 2)
+        g = np.zeros(len(pts))
+        for st in pattern.strokes:
+            line = curve(st.points, closed=False, smooth=st.smooth)
+            dist, t, _, _ = polyline_distance(pts, line, 4 * max(np.atleast_1d(st.width)))
+            knots = control_arclength(st.points, line, st.smooth)
+            g = np.maximum(g, np.exp(-0.5 * (dist / _profile(st.width, knots, t)) ** 2) * _profile(st.strength, knots, t))
+        g = g.reshape(u.shape)
+        return -g, g
     if isinstance(pattern, Dimple):
         g = gaussian(u, v, pattern.center, pattern.sigma, pattern.angle_deg)
         return (-g, g) if pattern.kind == "dimple" else (g, np.zeros_like(g))
@@ -145,6 +155,11 @@ def region_bounds(region: WrinkleRegion) -> tuple[float, float, float, float]:
             w = max(np.atleast_1d(p.width))
             pad = 3.5 * w + (1.5 * w + 4.5 * p.bulge_width if p.bulge else 0.0)
             (u0, v0), (u1, v1) = pts.min(0) - pad, pts.max(0) + pad
+        elif isinstance(p, Strokes):
+            lines = [curve(st.points, closed=False, smooth=st.smooth) for st in p.strokes]
+            pad = 3.5 * max(max(np.atleast_1d(st.width)) for st in p.strokes)
+            allp = np.vstack(lines)
+            (u0, v0), (u1, v1) = allp.min(0) - pad, allp.max(0) + pad
         else:  # a dimple or bulge (lines and pits require an area)
             r = 3.5 * max(p.sigma)
             u0, u1, v0, v1 = p.center[0] - r, p.center[0] + r, p.center[1] - r, p.center[1] + r

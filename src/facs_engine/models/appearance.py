@@ -159,6 +159,31 @@ class Fold(Strict):
         return self
 
 
+class Stroke(Strict):
+    """One hand-drawn groove of a ``strokes`` pattern: a curve through ``points`` with ``width`` (groove
+    half-width, cells) and ``strength`` (0..1) one value or one per point (0 at a tip tapers it out)."""
+
+    points: list[UV] = Field(min_length=2)
+    width: Cells | list[Cells]
+    strength: Annotated[float, Field(ge=0, le=1)] | list[Annotated[float, Field(ge=0, le=1)]] = 1.0
+    smooth: bool = True
+
+    @model_validator(mode="after")
+    def _profiles(self) -> "Stroke":
+        _profile(self.width, len(self.points), "width")
+        _profile(self.strength, len(self.points), "strength")
+        return self
+
+
+class Strokes(Strict):
+    """A few hand-drawn grooves, each along its own curve (``strokes``): irregular lines a regular
+    pattern cannot draw, such as crow's feet (a few uneven, branching lines radiating from the outer
+    eye corner, strongest near it). Where strokes meet, the deeper one wins."""
+
+    kind: Literal["strokes"]
+    strokes: list[Stroke] = Field(min_length=1)
+
+
 class Dimple(Strict):
     """A gaussian pit (``kind: dimple``) or swelling (``kind: bulge``) at ``center``."""
 
@@ -179,7 +204,7 @@ class Pits(Strict):
     seed: int = 0
 
 
-Pattern = Annotated[Lines | Radial | Fold | Dimple | Pits, Field(discriminator="kind")]
+Pattern = Annotated[Lines | Radial | Fold | Strokes | Dimple | Pits, Field(discriminator="kind")]
 
 
 class WrinkleRegion(Strict):
@@ -214,6 +239,8 @@ def _shape_points(shape) -> list[tuple[tuple, tuple[float, float]]]:
     """(location inside the shape, (u, v)) of every coordinate a shape or pattern is written with."""
     if hasattr(shape, "points"):
         return [(("points", k), p) for k, p in enumerate(shape.points)]
+    if hasattr(shape, "strokes"):
+        return [(("strokes", i, "points", k), p) for i, st in enumerate(shape.strokes) for k, p in enumerate(st.points)]
     if hasattr(shape, "center"):
         return [(("center",), shape.center)]
     if hasattr(shape, "origin"):
