@@ -5,4 +5,4 @@ description: "Zygomaticus minor: pulls the upper lip above the corner up and out
 muscles:
   zygomaticus_minor: -0.14
 wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
-  nasolabial_fold: 0.5
+  nasolabial_fold: 0.8

@@ -5,4 +5,4 @@ description: "Zygomaticus major: pulls the mouth corners up and out toward the c
 muscles:
   zygomaticus_major: -0.16
 wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
-  nasolabial_fold: 0.8
+  nasolabial_fold: 1.0

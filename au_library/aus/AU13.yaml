@@ -5,4 +5,4 @@ description: "Levator anguli oris (caninus): pulls the mouth corners sharply up,
 muscles:
   levator_anguli_oris: -0.14
 wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
-  nasolabial_fold: 0.6
+  nasolabial_fold: 0.8

@@ -467,29 +467,37 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
         points: [[6.0, 23.2], [9, 23.5], [12.5, 23.1]]
         width: 0.22
         strength: [0.4, 1.0, 0.5]
-        bulge: 0.5
+        bulge: 0.3
         bulge_side: left
         bulge_width: 0.7
       depth: 0.06
       darken: 0.2
-    nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner
+    nasolabial_fold:   # AU11, AU12, AU13: from beside the nose wing down and out, ~9 mm lateral of the mouth corner
       pattern:
         kind: fold
-        points: [[4.4, 29.0], [5.6, 32.4], [7.6, 35.0], [8.2, 38.0]]
-        width: [0.35, 0.6, 0.65, 0.4]
-        strength: [0.6, 1.0, 0.9, 0.15]
-        bulge: 0.7
+        points: [[5.4, 29.2], [6.75, 31.4], [8.8, 32.9], [9.55, 35.1], [10.2, 38.15], [10.9, 41.9]]
+        width: [0.35, 0.5, 0.6, 0.6, 0.55, 0.35]
+        strength: [0.6, 1.0, 1.0, 0.9, 0.6, 0.15]
+        bulge: 0.3
         bulge_side: left
-        bulge_width: 1.0
-      depth: 0.18
-      darken: 0.45
-    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss
-      pattern: {kind: pits, spacing: 0.6, size: 0.13, aspect: 0.45, jitter: 0.5, seed: 17}
+        bulge_width: 0.8
+      depth: 0.22
+      darken: 0.5
+    chin_dimpling:   # AU17: the chin boss's uneven 'peach-pit' dimpling: a few broad, shallow dimples
+      pattern:
+        kind: strokes
+        strokes:
+          - {points: [[0.0, 44.9], [0.0, 45.1]], width: 0.5, strength: 0.6}
+          - {points: [[0.75, 44.7], [1.35, 44.78]], width: 0.12, strength: 0.8}
+          - {points: [[1.7, 45.1], [2.2, 45.3]], width: 0.13, strength: 0.6}
+          - {points: [[0.35, 45.45], [0.95, 45.55]], width: 0.14, strength: 1.0}
+          - {points: [[1.4, 45.85], [1.85, 46.05]], width: 0.12, strength: 0.6}
+          - {points: [[0.3, 46.15], [0.8, 46.25]], width: 0.12, strength: 0.6}
       area:
         kind: outline
         points: [[0, 44.4], [2.4, 44.6], [3.4, 45.6], [2.6, 46.7], [0, 46.9]]
         softness: 0.8
-      depth: 0.05
+      depth: 0.03
       darken: 0.1
     mentolabial_furrow:   # AU17: the furrow under the lower lip deepens
       pattern:
@@ -497,9 +505,9 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
         points: [[0, 43.9], [2.5, 43.8], [4.0, 43.3]]
         width: 0.25
         strength: [1.0, 0.8, 0.2]
-      depth: 0.08
-      darken: 0.25
+      depth: 0.1
+      darken: 0.35
     dimple:   # AU14: the dimple beside the tightened mouth corner
-      pattern: {kind: dimple, center: [9.2, 38.0], sigma: [0.7, 3.0]}
-      depth: 0.3
-      darken: 0.45
+      pattern: {kind: dimple, center: [9.0, 38.0], sigma: [0.75, 3.2]}
+      depth: 0.4
+      darken: 0.65

@@ -115,31 +115,36 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "        points: " + pts((ic + 1.0, v("lid_cheek", 0.2)), (pupil, v("lid_cheek", 0.5)), (oc - 0.5, v("lid_cheek", 0.1))),
         "        width: 0.22",
         "        strength: [0.4, 1.0, 0.5]",
-        "        bulge: 0.5",   # a low roll: a steep one lights as a pale patch under the eye
+        "        bulge: 0.3",   # a low roll: a high one lights as a pale, faceted patch under the eye
         "        bulge_side: left",
         "        bulge_width: 0.7",
         "      depth: 0.06",
         "      darken: 0.2",
-        "    nasolabial_fold:   # AU11, AU12, AU13: the fold from the nose wing past the mouth corner",
+        "    nasolabial_fold:   # AU11, AU12, AU13: from beside the nose wing down and out, ~9 mm lateral of the mouth corner",
         "      pattern:",
         "        kind: fold",
-        "        points: " + pts((wing + 0.4, v("nostril_in")), (wing + 1.6, v("upper_lip", 0.4)),
-                                (mc + 0.6, v("lip_margin_upper")), (mc + 1.2, v("mouth_back"))),
-        "        width: [0.35, 0.6, 0.65, 0.4]",
-        "        strength: [0.6, 1.0, 0.9, 0.15]",
-        "        bulge: 0.7",
+        # set in cm on the rest face: (1.9, -4.2) (2.4, -5.2) (3.0, -6.3) (3.2, -6.75) (3.35, -7.2) (3.45, -7.9)
+        "        points: " + pts((wing + 1.4, v("nostril_in", 0.2)), (wing + 2.75, v("subnasale", 0.4)),
+                                (wing + 4.8, v("upper_lip_border", -0.1)), (mc + 2.55, v("lip_margin_upper", 0.1)),
+                                (mc + 3.2, v("mouth_back", 0.15)), (mc + 3.9, v("lip_margin_lower", 0.9))),
+        "        width: [0.35, 0.5, 0.6, 0.6, 0.55, 0.35]",
+        "        strength: [0.6, 1.0, 1.0, 0.9, 0.6, 0.15]",
+        "        bulge: 0.3",   # the cheek's roll over the fold; broad slopes show the lattice's triangles
         "        bulge_side: left",
-        "        bulge_width: 1.0",
-        "      depth: 0.18",
-        "      darken: 0.45",
-        "    chin_dimpling:   # AU17: 'orange peel' pits on the chin boss",
-        "      pattern: {kind: pits, spacing: 0.6, size: 0.13, aspect: 0.45, jitter: 0.5, seed: 17}",   # rows ~2x taller than cols here
+        "        bulge_width: 0.8",
+        "      depth: 0.22",
+        "      darken: 0.5",
+        "    chin_dimpling:   # AU17: the chin boss's uneven 'peach-pit' dimpling: a few broad, shallow dimples",
+        "      pattern:",
+        "        kind: strokes",
+        "        strokes:",
+        *_chin_dimples(v("chin")),
         "      area:",
         "        kind: outline",
         "        points: " + pts((0, v("mentolabial", 0.4)), (2.4, v("mentolabial", 0.6)), (3.4, v("chin", 0.6)),
                                 (2.6, v("chin_low", 0.7)), (0, v("chin_low", 0.9))),
         "        softness: 0.8",
-        "      depth: 0.05",
+        "      depth: 0.03",
         "      darken: 0.1",
         "    mentolabial_furrow:   # AU17: the furrow under the lower lip deepens",
         "      pattern:",
@@ -147,12 +152,12 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "        points: " + pts((0, v("mentolabial", -0.1)), (2.5, v("mentolabial", -0.2)), (4.0, v("lower_lip_border", 0.3))),
         "        width: 0.25",
         "        strength: [1.0, 0.8, 0.2]",
-        "      depth: 0.08",
-        "      darken: 0.25",
+        "      depth: 0.1",
+        "      darken: 0.35",
         "    dimple:   # AU14: the dimple beside the tightened mouth corner",
-        f"      pattern: {{kind: dimple, center: [{mc + 2.2}, {v('mouth_back')}], sigma: [0.7, 3.0]}}",
-        "      depth: 0.3",
-        "      darken: 0.45",
+        f"      pattern: {{kind: dimple, center: [{mc + 2.0}, {v('mouth_back')}], sigma: [0.75, 3.2]}}",
+        "      depth: 0.4",
+        "      darken: 0.65",
     ]
 
 
@@ -202,4 +207,26 @@ def _crows_feet(oc: int, v0: float) -> list[str]:
             widths.append(round(CROWS_FEET_HALF_WIDTH_CM * cells_per_cm, 3))
         coords = ", ".join(f"[{round(a, 3)}, {round(b, 3)}]" for a, b in P)
         out += [f"          - points: [{coords}]", f"            width: {widths}", f"            strength: {strength}"]
+    return out
+
+
+#: AU17's chin dimples: (u0, dv0, u1, dv1, half-width, strength) of short strokes round the chin row
+#: (dv in rows from it). Cells are ~0.37 cm wide and ~1 cm tall on the chin, so a half-width of 0.12
+#: rows is ~1.2 mm (a dimple ~5 mm tall) and a stroke 0.6 cells long ~2.2 mm: dimples ~4-5 mm across, uneven in size, spacing
+#: and tilt, as the mentalis puckers the skin over the chin boss (not a regular grid, which reads as
+#: stubble or a quilt).
+CHIN_DIMPLES = [
+    (0.0, -0.1, 0.0, 0.1, 0.5, 0.6),      # on the midline: across u, so one dimple, not two
+    (0.75, -0.3, 1.35, -0.22, 0.12, 0.8),
+    (1.7, 0.1, 2.2, 0.3, 0.13, 0.6),
+    (0.35, 0.45, 0.95, 0.55, 0.14, 1.0),
+    (1.4, 0.85, 1.85, 1.05, 0.12, 0.6),
+    (0.3, 1.15, 0.8, 1.25, 0.12, 0.6),
+]
+
+
+def _chin_dimples(v_chin: float) -> list[str]:
+    out = []
+    for u0, d0, u1, d1, w, k in CHIN_DIMPLES:
+        out += [f"          - {{points: [[{u0}, {round(v_chin + d0, 3)}], [{u1}, {round(v_chin + d1, 3)}]], width: {w}, strength: {k}}}"]
     return out
