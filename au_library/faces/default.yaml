@@ -210,8 +210,8 @@ muscles:
     fibres:
       - {bone: [1.291, 1.013, 8.25], skin: [1.851, 2.55, 9.486]}
     max_stretch: 0.2
-    radius: 1.3
-    block: {rows: [7, 12], cols: [0, 9]}  # rows forehead_2..lid_sulcus
+    radius: 1.6
+    block: {rows: [7, 13], cols: [0, 9]}  # rows forehead_2..lid_upper
   procerus:
     side: midline
     fibres:

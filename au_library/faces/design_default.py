@@ -525,7 +525,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "max_stretch": 0.2, "radius": 2.0, "block": block("forehead_2", "lid_sulcus", 0, 13)}
     mus["depressor_supercilii"] = {
         "fibres": [fib(_inward(at("lid_margin_upper", 4), 0.6), at("brow", 5))],
-        "max_stretch": 0.2, "radius": 1.3, "block": block("forehead_2", "lid_sulcus", 0, 9)}
+        "max_stretch": 0.2, "radius": 1.6, "block": block("forehead_2", "lid_upper", 0, 9)}
     mus["procerus"] = {
         "side": "midline",
         "fibres": [fib(_inward(at("socket_back", 0), 0.4), at("brow", 0))],
