@@ -508,6 +508,6 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
       depth: 0.1
       darken: 0.35
     dimple:   # AU14: the dimple beside the tightened mouth corner
-      pattern: {kind: dimple, center: [9.0, 38.0], sigma: [0.75, 3.2]}
-      depth: 0.4
-      darken: 0.65
+      pattern: {kind: dimple, center: [9.0, 38.0], sigma: [0.65, 1.6]}
+      depth: 0.3
+      darken: 0.6

@@ -155,9 +155,11 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "      depth: 0.1",
         "      darken: 0.35",
         "    dimple:   # AU14: the dimple beside the tightened mouth corner",
-        f"      pattern: {{kind: dimple, center: [{mc + 2.0}, {v('mouth_back')}], sigma: [0.75, 3.2]}}",
-        "      depth: 0.4",
-        "      darken: 0.65",
+        # rows are ~0.15 cm apart beside the mouth (0.5+ cm above and below it): sigma 1.6 rows is ~2.5 mm,
+        # a pit ~1 cm tall, not a crease from the nose to the jaw
+        f"      pattern: {{kind: dimple, center: [{mc + 2.0}, {v('mouth_back')}], sigma: [0.65, 1.6]}}",
+        "      depth: 0.3",
+        "      darken: 0.6",
     ]
 
 
