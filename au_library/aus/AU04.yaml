@@ -9,4 +9,4 @@ muscles:
 wrinkles:   # regions of the face file's appearance.wrinkles, weight at full intensity
   glabella_furrows: 1.0
   brow_bulge: 1.0
-  nose_bridge_lines: 0.35   # procerus: the transverse line at the root of the nose
+  nose_bridge_lines: 0.2   # procerus: the transverse line at the root of the nose

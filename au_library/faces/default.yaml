@@ -497,8 +497,8 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
         kind: outline
         points: [[0, 44.4], [2.4, 44.6], [3.4, 45.6], [2.6, 46.7], [0, 46.9]]
         softness: 0.8
-      depth: 0.03
-      darken: 0.1
+      depth: 0.04
+      darken: 0.12
     mentolabial_furrow:   # AU17: the furrow under the lower lip deepens
       pattern:
         kind: fold

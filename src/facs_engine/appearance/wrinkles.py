@@ -73,15 +73,10 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
         g = g * along
         return -g, g
     if isinstance(pattern, Fold):
-        line = curve(pattern.points, closed=False, smooth=pattern.smooth)
         pts = np.stack([u, v], -1).reshape(-1, 2)
         w_max = max(np.atleast_1d(pattern.width))
         reach = 4 * w_max + (1.5 * w_max + 4.5 * pattern.bulge_width if pattern.bulge else 0.0)
-        dist, t, across, past = polyline_distance(pts, line, reach)
-        knots = control_arclength(pattern.points, line, pattern.smooth)
-        w = _profile(pattern.width, knots, t)
-        k = _profile(pattern.strength, knots, t)
-        g = np.exp(-0.5 * (dist / w) ** 2) * k
+        g, (dist, t, across, past), w, k = _stroke_groove(pattern, pts, reach)
         h = -g
         if pattern.bulge > 0:
             want = 1.0 if pattern.bulge_side == "right" else -1.0
@@ -95,10 +90,7 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
         pts = np.stack([u, v], -1).reshape(-1, 2)
         g = np.zeros(len(pts))
         for st in pattern.strokes:
-            line = curve(st.points, closed=False, smooth=st.smooth)
-            dist, t, _, _ = polyline_distance(pts, line, 4 * max(np.atleast_1d(st.width)))
-            knots = control_arclength(st.points, line, st.smooth)
-            g = np.maximum(g, np.exp(-0.5 * (dist / _profile(st.width, knots, t)) ** 2) * _profile(st.strength, knots, t))
+            g = np.maximum(g, _stroke_groove(st, pts, 4 * max(np.atleast_1d(st.width)))[0])
         g = g.reshape(u.shape)
         return -g, g
     if isinstance(pattern, Dimple):
@@ -107,6 +99,18 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
     if isinstance(pattern, Pits):
         return _pits(pattern, u, v)
     raise TypeError(type(pattern).__name__)
+
+
+def _stroke_groove(stroke, pts: np.ndarray, reach: float):
+    """(N,) groove profile 0..1 of one stroke (a fold's curve, or a line of ``strokes``) at (N, 2)
+    points within ``reach`` cells, with ``polyline_distance``'s (distance, t, across, past) and the
+    (N,) width and strength profiles at the nearest curve point."""
+    line = curve(stroke.points, closed=False, smooth=stroke.smooth)
+    near = polyline_distance(pts, line, reach)
+    knots = control_arclength(stroke.points, line, stroke.smooth)
+    w = _profile(stroke.width, knots, near[1])
+    k = _profile(stroke.strength, knots, near[1])
+    return np.exp(-0.5 * (near[0] / w) ** 2) * k, near, w, k
 
 
 def _profile(values, knots, t):

@@ -136,32 +136,10 @@ class Radial(Strict):
         return self
 
 
-class Fold(Strict):
-    """One groove along a curve through ``points`` (the nasolabial fold), ``width`` and ``strength``
-    one value or one per point; ``bulge`` raises the skin beside it on ``bulge_side`` (relative to
-    the groove depth), as the cheek bulges above the nasolabial fold."""
-
-    kind: Literal["fold"]
-    points: list[UV] = Field(min_length=2)
-    width: Cells | list[Cells]
-    strength: Annotated[float, Field(ge=0, le=1)] | list[Annotated[float, Field(ge=0, le=1)]] = 1.0
-    smooth: bool = True
-    bulge: float = Field(0.0, ge=0, description="height of the bulge beside the groove, x depth")
-    bulge_side: Literal["left", "right"] = Field(
-        "left", description="side of the bulge, walking the curve in the front view (u to the right, v down)"
-    )
-    bulge_width: Cells = 0.6
-
-    @model_validator(mode="after")
-    def _profiles(self) -> "Fold":
-        _profile(self.width, len(self.points), "width")
-        _profile(self.strength, len(self.points), "strength")
-        return self
-
-
 class Stroke(Strict):
-    """One hand-drawn groove of a ``strokes`` pattern: a curve through ``points`` with ``width`` (groove
-    half-width, cells) and ``strength`` (0..1) one value or one per point (0 at a tip tapers it out)."""
+    """One groove along a curve through ``points`` with ``width`` (groove half-width, cells) and
+    ``strength`` (0..1) one value or one per point (0 at a tip tapers it out): a line of a ``strokes``
+    pattern, and the curve of a ``fold``."""
 
     points: list[UV] = Field(min_length=2)
     width: Cells | list[Cells]
@@ -173,6 +151,19 @@ class Stroke(Strict):
         _profile(self.width, len(self.points), "width")
         _profile(self.strength, len(self.points), "strength")
         return self
+
+
+class Fold(Stroke):
+    """One groove along a curve through ``points`` (the nasolabial fold), ``width`` and ``strength``
+    one value or one per point; ``bulge`` raises the skin beside it on ``bulge_side`` (relative to
+    the groove depth), as the cheek bulges above the nasolabial fold."""
+
+    kind: Literal["fold"]
+    bulge: float = Field(0.0, ge=0, description="height of the bulge beside the groove, x depth")
+    bulge_side: Literal["left", "right"] = Field(
+        "left", description="side of the bulge, walking the curve in the front view (u to the right, v down)"
+    )
+    bulge_width: Cells = 0.6
 
 
 class Strokes(Strict):
