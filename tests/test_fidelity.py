@@ -209,6 +209,48 @@ def test_au25_shows_the_teeth(rig, renderer):
     assert parted > rest + 150
 
 
+@pytest.fixture(scope="module")
+def mapped(rig, renderer):
+    """A renderer with the face's colour and wrinkle maps (the painted eyebrows)."""
+    from facs_engine_plugins.gl.skin_maps import SkinMaps
+
+    gl, _ = renderer
+    r = gl.SceneRenderer(rig.mesh, width=320, height=320, samples=0, supersample=1,
+                         creases=rig.face.lattice.creases, maps=SkinMaps.from_rig(rig))
+    yield gl, r
+    r.release()
+
+
+def _brow_rows(rig, mapped, aus):
+    """Mean image row (px, down) of the face's left painted eyebrow, medial and lateral thirds."""
+    gl, r = mapped
+    eye_top = float(_eye(rig)[0][1]) + 0.55
+    cam = gl.Camera((0.0, 2.0, 8.0), 0.0, 0.0, 60.0, True, 4.0, 30.0, 20.0)
+    from facs_engine.intensity import parse_au_list
+
+    it = {} if aus is None else parse_au_list(aus)
+    img = r.image(posed(rig, aus), cam, intensities=it).astype(np.float64) / 255.0
+    R, B = img[..., 0], img[..., 2]
+    row_of_eye_top = 160 + (2.0 - eye_top) / 4.0 * 160
+    hair = (img.sum(-1) < 1.5) & (R - B > 0.3 * R) & (np.arange(320)[:, None] < row_of_eye_top)
+    ys, xs = np.nonzero(hair[:, 160:])
+    lo, hi = np.percentile(xs, [33, 67])
+    return float(ys[xs < lo].mean()), float(ys[xs > hi].mean())
+
+
+@pytest.mark.gl
+def test_au1_plus_2_raises_the_painted_brows_at_least_as_much_as_each_alone(rig, mapped):
+    """What a viewer sees: the eyebrows' hair, medial and lateral, rises at least as far with AU1+2."""
+    rest = _brow_rows(rig, mapped, None)
+    au1, au2, both = (_brow_rows(rig, mapped, a) for a in ("AU1", "AU2", "AU1+AU2"))
+    up = lambda p: (rest[0] - p[0], rest[1] - p[1])  # noqa: E731  (pixels up)
+    assert up(au1)[0] > 10 and up(au2)[1] > 10  # each raises its own part visibly
+    assert up(both)[0] >= up(au1)[0] and up(both)[1] >= up(au2)[1]
+    assert min(up(both)) >= max(up(au1)[1], up(au2)[0])  # the whole brow: no part left behind
+    au4 = _brow_rows(rig, mapped, "AU4")
+    assert au4[0] - rest[0] > 8  # AU4 visibly lowers the inner brow
+
+
 # -- emotions (EMFACS prototypes at apex) --------------------------------------------------------------
 def _expr(rig, lib, name):
     key = f"expr:{name}"

@@ -331,7 +331,7 @@ MOUTH_FOLD = ["lip_margin_upper", "mouth_u1", "mouth_u2", "mouth_back", "mouth_l
 # the margins 0.02 mm apart at the midline: at rest the lips meet (no slit through to the teeth)
 MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
              (-0.001, -0.1)]
-_RING = [4, 65, 115, 180, -115, -65, -4]
+_RING = [20, 65, 115, 180, -115, -65, -20]
 MOUTH_CORNER = [(0.15 * math.sin(math.radians(a)), -0.22 + 0.15 * math.cos(math.radians(a))) for a in _RING]
 
 
