@@ -570,12 +570,13 @@ def muscles_of(P: np.ndarray) -> dict:
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.6, "radius": 1.3, "block": upper,
         "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 20.0,
                    "row_weights": [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}}
-    # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid).
+    # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid); the lid-cheek
+    # skin below follows in a long taper (a short one left a lit ledge, a pale patch under the eye).
     mus["orbicularis_oculi_palpebral_lower"] = {
         "kind": "eyelid", "fibres": eye_fibre_lo, "max_stretch": 0.0, "radius": 1.3, "block": lower,
         "params": {"lid": "lower", "margin": "lower_lid_centre", "opposite": "upper_lid_centre",
                    "gap": 0.03, "mode": "aperture", "fraction": 0.5,
-                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.85, 0.6, 0.25]}}
+                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.9, 0.7, 0.35]}}
     # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
     mus["orbicularis_oculi_palpebral"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
