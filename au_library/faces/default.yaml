@@ -482,7 +482,7 @@ appearance:   # colour and wrinkle maps over (u, v) = (design col, design row); 
         bulge_side: left
         bulge_width: 0.8
       depth: 0.22
-      darken: 0.5
+      darken: 0.4
     chin_dimpling:   # AU17: the chin boss's uneven 'peach-pit' dimpling: a few broad, shallow dimples
       pattern:
         kind: strokes

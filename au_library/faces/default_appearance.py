@@ -133,7 +133,7 @@ def appearance_lines(ROW: dict[str, int], COL: dict[str, int]) -> list[str]:
         "        bulge_side: left",
         "        bulge_width: 0.8",
         "      depth: 0.22",
-        "      darken: 0.5",
+        "      darken: 0.4",
         "    chin_dimpling:   # AU17: the chin boss's uneven 'peach-pit' dimpling: a few broad, shallow dimples",
         "      pattern:",
         "        kind: strokes",
