@@ -266,7 +266,7 @@ muscles:
     max_stretch: 0.0
     radius: 1.3
     block: {rows: [18, 24], cols: [5, 13]}  # rows socket_back..malar
-    params: {lid: lower, margin: lower_lid_centre, opposite: upper_lid_centre, gap: 0.03, mode: aperture, fraction: 0.5, row_weights: [0.4, 0.8, 1.0, 1.0, 0.9, 0.7, 0.35]}
+    params: {lid: lower, margin: lower_lid_centre, opposite: upper_lid_centre, gap: 0.03, mode: aperture, fraction: 0.5, row_weights: [0.4, 0.8, 1.0, 1.0, 0.85, 0.65, 0.3]}
   orbicularis_oculi_palpebral:
     kind: eyelid
     side: bilateral

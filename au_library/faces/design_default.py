@@ -576,7 +576,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "kind": "eyelid", "fibres": eye_fibre_lo, "max_stretch": 0.0, "radius": 1.3, "block": lower,
         "params": {"lid": "lower", "margin": "lower_lid_centre", "opposite": "upper_lid_centre",
                    "gap": 0.03, "mode": "aperture", "fraction": 0.5,
-                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.9, 0.7, 0.35]}}
+                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.85, 0.65, 0.3]}}
     # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
     mus["orbicularis_oculi_palpebral"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
