@@ -328,8 +328,9 @@ def build_eye(P: np.ndarray) -> None:
 # Mouth fold: (dy, dz) from the lip contact point at the midline, and at the corner (a small ring)
 MOUTH_FOLD = ["lip_margin_upper", "mouth_u1", "mouth_u2", "mouth_back", "mouth_l2", "mouth_l1",
               "lip_margin_lower"]
-MOUTH_MID = [(0.04, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
-             (-0.04, -0.1)]
+# the margins 0.02 mm apart at the midline: at rest the lips meet (no slit through to the teeth)
+MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
+             (-0.001, -0.1)]
 _RING = [20, 65, 115, 180, -115, -65, -20]
 MOUTH_CORNER = [(0.15 * math.sin(math.radians(a)), -0.22 + 0.15 * math.cos(math.radians(a))) for a in _RING]
 
@@ -350,6 +351,8 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
             # the inner lip behind the red is as tall as the red above it: it tapers with the outline
             k = {"mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
             dy = cor[0] + f * (k * mid[0] - cor[0])
+            if name in ("lip_margin_upper", "lip_margin_lower") and j < COL["mouth_corner"]:
+                dy = mid[0]  # the lips meet along the whole line, not only at the midline
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
 
@@ -458,9 +461,11 @@ def components(P: np.ndarray) -> dict:
     return {
         "eye": {"kind": "eye", "radius": R_EYE, "iris_radius": 0.6, "pupil_radius": 0.25,
                 "iris_color": [0.32, 0.42, 0.26], "place": {"translate": _r(EYE_C)}, "mirror": True},
-        # incisors 1.5 cm behind the lip contact, edges 1 mm below the lip line; lower ones edge to edge
+        # incisors 1.5 cm behind the lip contact, 8 mm of crown, their edges 1 mm above the lip line and the lower ones
+        # 2 mm below it (the rest position's freeway space): what a see-through pixel of the closed
+        # lips' contact line meets is the dark gap between the teeth, not a line of teeth
         "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
-                        "arch_depth": 1.3, "height": 1.0,
+                        "arch_depth": 1.3, "height": 0.8,
                         "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
         "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": 2.7,
                         "arch_depth": 1.0, "height": 0.9,
@@ -520,7 +525,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "max_stretch": 0.2, "radius": 2.0, "block": block("forehead_2", "lid_sulcus", 0, 13)}
     mus["depressor_supercilii"] = {
         "fibres": [fib(_inward(at("lid_margin_upper", 4), 0.6), at("brow", 5))],
-        "max_stretch": 0.2, "radius": 1.3, "block": block("forehead_2", "lid_sulcus", 0, 9)}
+        "max_stretch": 0.2, "radius": 1.6, "block": block("forehead_2", "lid_upper", 0, 9)}
     mus["procerus"] = {
         "side": "midline",
         "fibres": [fib(_inward(at("socket_back", 0), 0.4), at("brow", 0))],
@@ -565,12 +570,13 @@ def muscles_of(P: np.ndarray) -> dict:
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.6, "radius": 1.3, "block": upper,
         "params": {"lid": "upper", **lid_common, "mode": "angle", "angle_deg": 20.0,
                    "row_weights": [0.0, 0.25, 0.6, 1.0, 1.0, 1.0, 0.85, 0.5]}}
-    # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid).
+    # AU6/AU7: the lower lid rises (a share of the opening; never past the upper lid); the lid-cheek
+    # skin below follows in a long taper (a short one left a lit ledge, a pale patch under the eye).
     mus["orbicularis_oculi_palpebral_lower"] = {
         "kind": "eyelid", "fibres": eye_fibre_lo, "max_stretch": 0.0, "radius": 1.3, "block": lower,
         "params": {"lid": "lower", "margin": "lower_lid_centre", "opposite": "upper_lid_centre",
                    "gap": 0.03, "mode": "aperture", "fraction": 0.5,
-                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.85, 0.6, 0.25]}}
+                   "row_weights": [0.4, 0.8, 1.0, 1.0, 0.85, 0.65, 0.3]}}
     # AU7/42/43/45/46: the upper lid closes onto the lower lid's margin wherever that is now.
     mus["orbicularis_oculi_palpebral"] = {
         "kind": "eyelid", "fibres": eye_fibre, "max_stretch": 0.0, "radius": 1.3, "block": upper,
@@ -638,7 +644,7 @@ def muscles_of(P: np.ndarray) -> dict:
         "block": lips, "params": {"semi_axes": [4.0, 2.0, 0.9], "gain": [0.08, 0.86, 0.0], "push": [0.0, 0.0, -0.8]}}
     mus["incisivii"] = {
         "kind": "sphincter", "side": "midline", "fibres": ring_fibre, "max_stretch": 0.2, "radius": 3.3,
-        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 0.8]}}
+        "block": lips, "params": {"semi_axes": [3.8, 2.0, 2.5], "gain": [0.75, 0.15, 0.0], "push": [0.0, 0.0, 1.0]}}
     for v in mus.values():
         v.setdefault("side", "bilateral")
     return mus

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models.appearance import Appearance, Dimple, Fold, Lines, Pits, Radial, WrinkleRegion
+from ..models.appearance import Appearance, Dimple, Fold, Lines, Pits, Radial, Strokes, WrinkleRegion
 from ..uv import UVDomain
 from .grid import TextureGrid
 from .shapes import bounds, control_arclength, coverage, curve, gaussian, polyline_distance, smoothstep
@@ -73,15 +73,10 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
         g = g * along
         return -g, g
     if isinstance(pattern, Fold):
-        line = curve(pattern.points, closed=False, smooth=pattern.smooth)
         pts = np.stack([u, v], -1).reshape(-1, 2)
         w_max = max(np.atleast_1d(pattern.width))
         reach = 4 * w_max + (1.5 * w_max + 4.5 * pattern.bulge_width if pattern.bulge else 0.0)
-        dist, t, across, past = polyline_distance(pts, line, reach)
-        knots = control_arclength(pattern.points, line, pattern.smooth)
-        w = _profile(pattern.width, knots, t)
-        k = _profile(pattern.strength, knots, t)
-        g = np.exp(-0.5 * (dist / w) ** 2) * k
+        g, (dist, t, across, past), w, k = _stroke_groove(pattern, pts, reach)
         h = -g
         if pattern.bulge > 0:
             want = 1.0 if pattern.bulge_side == "right" else -1.0
@@ -91,12 +86,31 @@ def groove(pattern, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarra
             end = np.exp(-0.5 * (past / bw) ** 2)
             h = h + pattern.bulge * k * end * np.exp(-0.5 * ((sd - 1.5 * w - bw) / bw) ** 2)
         return h.reshape(u.shape), g.reshape(u.shape)
+    if isinstance(pattern, Strokes):
+        pts = np.stack([u, v], -1).reshape(-1, 2)
+        g = np.zeros(len(pts))
+        for st in pattern.strokes:
+            g = np.maximum(g, _stroke_groove(st, pts, 4 * max(np.atleast_1d(st.width)))[0])
+        g = g.reshape(u.shape)
+        return -g, g
     if isinstance(pattern, Dimple):
         g = gaussian(u, v, pattern.center, pattern.sigma, pattern.angle_deg)
         return (-g, g) if pattern.kind == "dimple" else (g, np.zeros_like(g))
     if isinstance(pattern, Pits):
         return _pits(pattern, u, v)
     raise TypeError(type(pattern).__name__)
+
+
+def _stroke_groove(stroke, pts: np.ndarray, reach: float):
+    """(N,) groove profile 0..1 of one stroke (a fold's curve, or a line of ``strokes``) at (N, 2)
+    points within ``reach`` cells, with ``polyline_distance``'s (distance, t, across, past) and the
+    (N,) width and strength profiles at the nearest curve point."""
+    line = curve(stroke.points, closed=False, smooth=stroke.smooth)
+    near = polyline_distance(pts, line, reach)
+    knots = control_arclength(stroke.points, line, stroke.smooth)
+    w = _profile(stroke.width, knots, near[1])
+    k = _profile(stroke.strength, knots, near[1])
+    return np.exp(-0.5 * (near[0] / w) ** 2) * k, near, w, k
 
 
 def _profile(values, knots, t):
@@ -145,6 +159,11 @@ def region_bounds(region: WrinkleRegion) -> tuple[float, float, float, float]:
             w = max(np.atleast_1d(p.width))
             pad = 3.5 * w + (1.5 * w + 4.5 * p.bulge_width if p.bulge else 0.0)
             (u0, v0), (u1, v1) = pts.min(0) - pad, pts.max(0) + pad
+        elif isinstance(p, Strokes):
+            lines = [curve(st.points, closed=False, smooth=st.smooth) for st in p.strokes]
+            pad = 3.5 * max(max(np.atleast_1d(st.width)) for st in p.strokes)
+            allp = np.vstack(lines)
+            (u0, v0), (u1, v1) = allp.min(0) - pad, allp.max(0) + pad
         else:  # a dimple or bulge (lines and pits require an area)
             r = 3.5 * max(p.sigma)
             u0, u1, v0, v1 = p.center[0] - r, p.center[0] + r, p.center[1] - r, p.center[1] + r
