@@ -165,10 +165,14 @@ class Framing:
         self.lo, self.hi = rest.min(axis=0), rest.max(axis=0)
         step = max(1, len(rest) // 20000)
         self.points = rest[::step]
+        self._cameras: dict[tuple[str, float], Camera] = {}  # the rest pose's framing, made once per view
 
     def camera(self, view: str, aspect: float) -> Camera:
         """The preset ``view`` framing the rest mesh for a viewport of ``aspect`` = width / height."""
-        return preset(view, self.lo, self.hi, aspect, points=self.points)
+        key = (view, float(aspect))
+        if key not in self._cameras:
+            self._cameras[key] = preset(view, self.lo, self.hi, aspect, points=self.points)
+        return self._cameras[key]
 
     def viewports(self, camera: "str | Camera", width: int, height: int) -> list[tuple[Camera, Viewport]]:
         """(camera, viewport) per view of ``camera`` (a preset name, "four", or a Camera) in a W x H image."""
