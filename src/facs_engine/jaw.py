@@ -6,6 +6,7 @@ edges, so a faded point moves along an arc and keeps its distance to the axis.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,11 +94,7 @@ class JawRig:
         return rotate_weighted(points, self.axis, np.radians(angle_deg) * self.levels, self.pivot, dtype=dtype,
                                index=self.level_of)
 
-    @property
+    @functools.cached_property
     def _flat_index(self) -> np.ndarray:
         """(3K,) intp: the jaw vertices' x, y, z positions in a flattened (V, 3) array."""
-        cached = self.__dict__.get("_flat")
-        if cached is None:
-            cached = (self.vertices.astype(np.intp)[:, None] * 3 + np.arange(3)).ravel()
-            object.__setattr__(self, "_flat", cached)  # a cache on a frozen dataclass
-        return cached
+        return (self.vertices.astype(np.intp)[:, None] * 3 + np.arange(3)).ravel()

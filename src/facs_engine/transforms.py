@@ -69,7 +69,7 @@ def rotate_weighted(points: np.ndarray, axis: np.ndarray, angles: np.ndarray, pi
     theta = np.asarray(angles, dtype=np.float64).ravel()
     cos, sin = np.cos(theta), np.sin(theta)
     if index is not None:
-        cos, sin = cos[index], sin[index]
+        cos, sin = np.take(cos, index), np.take(sin, index)  # take: fancy indexing is slower at these sizes
     origin = (0.0, 0.0, 0.0) if pivot is None else tuple(float(a) for a in np.asarray(pivot).ravel())
     x, y, z = (points[:, k].astype(np.float64) for k in range(3))
     for p, o in zip((x, y, z), origin):
