@@ -61,8 +61,11 @@ def parse_obj(path: Path) -> dict:
     for line in path.read_text().splitlines():
         if not line or line.startswith("#"):
             continue
-        assert line == line.strip() and "  " not in line, f"odd spacing: {line!r}"
-        key, *rest = line.split(" ")
+        assert line == line.strip(), f"odd spacing: {line!r}"
+        key = line.split(" ", 1)[0]
+        # v and vn numbers are right-aligned in columns (runs of blanks); every other statement has single ones
+        assert key in ("v", "vn") or "  " not in line, f"odd spacing: {line!r}"
+        rest = line.split()[1:] if key in ("v", "vn") else line.split(" ")[1:]
         if key in ("v", "vn"):
             assert len(rest) == 3
             out[key].append([float(x) for x in rest])
@@ -167,6 +170,21 @@ def test_positions_parse_back_exactly(tmp_path, mesh):
             obj = parse_obj(out / f"frame_{fr.index:04d}.obj")
             expected = np.round(fr.vertices.astype(np.float64), precision)
             np.testing.assert_array_equal(np.array(obj["v"]), expected)
+
+
+def test_v_and_vn_lines_line_up_in_columns(tmp_path, mesh):
+    frames = make_frames(mesh, 2)
+    frames[1].vertices[0] = (-12.5, 0.0, 3.0)  # a wider integer part widens every v line of that frame
+    run(tmp_path, mesh, frames)
+    for name in ("frame_0000.obj", "frame_0001.obj"):
+        lines = (tmp_path / name).read_bytes().split(b"\n")
+        for key in (b"v ", b"vn "):
+            rows = [line for line in lines if line.startswith(key)]
+            assert len({len(r) for r in rows}) == 1  # one length: a changed row overwrites its old line
+            ends = {tuple(i for i in range(len(r)) if r[i : i + 1] != b" " and r[i + 1 : i + 2] in (b" ", b"")) for r in rows}
+            assert len(ends) == 1  # every number ends in the same column
+    v1 = [line for line in (tmp_path / "frame_0001.obj").read_bytes().split(b"\n") if line.startswith(b"v ")]
+    assert v1[0] == b"v -12.50000   0.00000   3.00000"
 
 
 def test_without_normals(tmp_path, mesh):

@@ -4,7 +4,10 @@ Numbers become fixed-point integers (``rint(x * 10**precision)``), digits come f
 table, lines are laid out in a fixed-width byte grid and compacted with a boolean mask. A written number
 parses back (``float(text)``) to exactly ``np.round(x, precision)`` for float64 ``x``. Rows are
 formatted in cache-sized blocks; with a thread pool the blocks of big arrays are spread over threads
-(numpy releases the GIL in the heavy loops).
+(numpy releases the GIL in the heavy loops). :func:`format_aligned` writes the same numbers right-aligned
+in columns instead (``v   1.50000 -12.25000   0.00000``, every line one length): the OBJ sequence's
+``v`` and ``vn`` lines, so that a frame rewrites a changed row's line in place
+(:mod:`facs_engine.formats.row_text`).
 
 A file is assembled as::
 
@@ -82,19 +85,25 @@ def _template(prefix: bytes, line_w: int) -> np.ndarray:
     return template
 
 
-def _grid(template: np.ndarray, rows: int) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, W) uint8 lines filled with ``template``, and the (rows, W) keep-mask, all True."""
-    grid = np.empty((rows, len(template)), dtype=np.uint8)
+def _fill(template: np.ndarray, rows: int, out: np.ndarray | None = None) -> np.ndarray:
+    """(rows, W) uint8 lines filled with ``template`` (into ``out``, C-contiguous, when given)."""
+    grid = np.empty((rows, len(template)), dtype=np.uint8) if out is None else out
     # Doubling copies of the first row: broadcasting a short row over many is ~10x slower in numpy.
     flat = grid.reshape(-1)
     w = len(template)
-    flat[:w] = template
+    if flat.size:
+        flat[:w] = template
     done = w
     while done < flat.size:
         n = min(done, flat.size - done)
         flat[done : done + n] = flat[:n]
         done += n
-    return grid, np.ones((rows, len(template)), dtype=bool)
+    return grid
+
+
+def _grid(template: np.ndarray, rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, W) uint8 lines filled with ``template``, and the (rows, W) keep-mask, all True."""
+    return _fill(template, rows), np.ones((rows, len(template)), dtype=bool)
 
 
 def check_finite(values: np.ndarray, what: str) -> None:
@@ -116,25 +125,87 @@ def format_rows(prefix: bytes, values: np.ndarray, precision: int) -> np.ndarray
     return np.zeros(0, dtype=np.uint8) if laid is None else laid[0][laid[1]]
 
 
-def format_lines(prefix: bytes, values: np.ndarray, precision: int, block_rows: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`format_rows` in cache-sized blocks, joined, with where each line starts: (ASCII, (N+1,) offsets)."""
-    block_rows = block_rows or BLOCK_ROWS
-    parts = []
-    for a in range(0, len(values), block_rows):
-        laid = _row_grid(prefix, values[a : a + block_rows], precision)
-        if laid is not None:
-            grid, keep, lengths = laid
-            offsets = np.zeros(len(grid) + 1, dtype=np.int64)
-            np.cumsum(lengths, out=offsets[1:])
-            parts.append((grid[keep], offsets))
-    if not parts:
-        return np.zeros(0, dtype=np.uint8), np.zeros(1, dtype=np.int64)
-    return parts[0] if len(parts) == 1 else join_lines(parts)
+# -- fixed-width lines: every number right-aligned in its column -------------------------------------
+_BLANK, _MINUS, _POINT = ord(" "), ord("-"), ord(".")
 
 
-def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-    """The fixed-width byte grid of :func:`format_rows`' lines, its keep-mask and the (rows,) int64 line
-    lengths (None for no rows)."""
+def int_digits(values: np.ndarray, precision: int) -> int:
+    """Integer digits (at least 1) that the largest |value| of finite ``values`` needs at ``precision`` decimals.
+
+    Raises FacsError if a value is too large to be written exactly.
+    """
+    x = np.asarray(values)
+    p = int(precision)
+    # rint(|x| * 10**p) is monotone in |x|: scaling the peak gives the peak of the scaled values.
+    peak = float(np.rint(float(np.abs(x).max()) * float(10**p))) if x.size else 0.0
+    if not peak < _MAX_SCALED:
+        raise FacsError(f"a value of magnitude {peak / 10**p:g} is too large to write with {p} decimals")
+    return _n_digits(int(peak) // 10**p)
+
+
+def aligned_width(prefix: bytes, columns: int, precision: int, digits: int) -> int:
+    """Bytes of one :func:`format_aligned` line, its newline included."""
+    return len(prefix) + columns * (digits + precision + 3) + 1
+
+
+def format_aligned(
+    prefix: bytes, values: np.ndarray, precision: int, digits: int, out: np.ndarray | None = None
+) -> np.ndarray:
+    """(N, W) uint8 lines ``prefix   x  -y   z\n`` of (N, K) finite ``values``: every line W bytes long.
+
+    Each number is fixed-point with ``precision`` decimals, right-aligned in a field of ``digits +
+    precision + 3`` bytes (a blank, then blanks, the sign and the integer digits, ``'.'``, the decimals),
+    like C's ``%*.*f``; ``digits`` is at least :func:`int_digits` of the values (ValueError otherwise).
+    A number parses back to ``np.round(x, precision)`` as :func:`format_rows`' does, and a line's bytes
+    depend on its own values and ``digits`` only, so a changed row's line can overwrite its old one in
+    place. Negative zero is written unsigned. ``out``: a C-contiguous (N, W) uint8 array to fill.
+    """
+    x = np.asarray(values, dtype=np.float64)
+    if x.ndim != 2:
+        raise ValueError(f"expected a 2-D array, got shape {x.shape}")
+    rows, k = x.shape
+    p, dint = int(precision), int(digits)
+    line_w = aligned_width(prefix, k, p, dint)
+    if out is not None and out.shape != (rows, line_w):
+        raise ValueError(f"out has shape {out.shape}, the lines need {(rows, line_w)}")
+    template = _template(prefix, line_w)
+    fw = dint + p + 3
+    pw = len(prefix)
+    for c in range(k):
+        b = pw + c * fw
+        template[b : b + 2 + dint] = _BLANK
+        template[b + 2 + dint] = _POINT
+    grid = _fill(template, rows, out)
+    if rows == 0:
+        return grid
+    s = np.rint(x * float(10**p)).astype(np.int64)
+    n = np.abs(s)
+    if int(n.max()) >= 10 ** (dint + p):
+        raise ValueError(f"a value needs more than {dint} integer digits")
+    digits_ = _digits(n, dint + p)  # (rows, k, dint + p)
+    neg = s < 0
+    blank = np.uint8(_BLANK)
+    for c in range(k):
+        b = pw + c * fw
+        col, nc, negc = digits_[:, c], n[:, c], neg[:, c]
+        # Always shown: the last integer digit and the decimals (long strided copies, column by column).
+        for j in range(dint - 1, dint + p):
+            grid[:, b + 2 + j + (j >= dint)] = col[:, j]
+        # Bytes b+1 .. b+dint: blanks, the sign just before the first digit shown, the leading digits.
+        shown_next = None  # whether the byte after this one shows a digit (None: always, the last digit)
+        for j in range(dint - 1, -1, -1):
+            sign_here = negc if shown_next is None else negc & shown_next
+            if j == 0:
+                grid[:, b + 1] = np.where(sign_here, np.uint8(_MINUS), blank)
+                break
+            shown = nc >= _POW10[p + dint - j]  # integer digit j-1 is not a leading zero
+            grid[:, b + 1 + j] = np.where(shown, col[:, j - 1], np.where(sign_here, np.uint8(_MINUS), blank))
+            shown_next = shown
+    return grid
+
+
+def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """The fixed-width byte grid of :func:`format_rows`' lines and its keep-mask (None for no rows)."""
     x = np.asarray(values, dtype=np.float64)
     if x.ndim != 2:
         raise ValueError(f"expected a 2-D array, got shape {x.shape}")
@@ -164,13 +235,9 @@ def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.nda
         template[b : b + 3] = (ord(" "), ord("-"), ord("0"))
         template[b + 2 + dint] = ord(".")
     grid, keep = _grid(template, rows)
-    # Each line's length: the full width less the bytes dropped, which only the sign and leading-zero
-    # columns can drop (summing those few columns beats count_nonzero over the whole mask, 10x).
-    lengths = np.full(rows, line_w - k * dint, dtype=np.int64)
     for c in range(k):
         b = pw + c * fw
         np.less(s[:, c], 0, out=keep[:, b + 1])
-        lengths += keep[:, b + 1]
         col = digits[:, c]
         for j in range(dint):
             grid[:, b + 2 + j] = col[:, j]
@@ -178,8 +245,7 @@ def _row_grid(prefix: bytes, values: np.ndarray, precision: int) -> tuple[np.nda
             grid[:, b + 3 + dint + j] = col[:, dint + j]
         for j in range(dint - 1):  # leading zeros of the integer part (its last digit always shows)
             np.greater_equal(n[:, c], _POW10[p + dint - 1 - j], out=keep[:, b + 2 + j])
-            lengths += keep[:, b + 2 + j]
-    return grid, keep, lengths
+    return grid, keep
 
 
 def format_int_lines(prefix: bytes, ints: np.ndarray, repeat: int = 1, joiner: bytes = b"//") -> tuple[np.ndarray, np.ndarray]:
