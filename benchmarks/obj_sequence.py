@@ -11,12 +11,20 @@
 3. **Floor**: the same bytes written in the same run: one file per frame of the size the run wrote,
    ``open`` + one ``write`` from a buffer made beforehand + ``close``, into a fresh folder.
 
-Runs alternate (floor, render, floor, render, ...) after ``sync`` so that neither inherits the other's
-dirty pages; the best of REPEATS counts, and the ratio is render / floor of the best runs (also the
-median of the per-pair ratios). Goals: render <= 6 s and <= 2.5x the floor. The machine's load
-(``os.getloadavg``) is printed before and after: on a shared machine the wall figures move with it,
-the CPU figures much less. Then where the time goes: a three-frame render of the same face (the
-start-up: imports, library, rig, the face block's text), and the render with ``--set threads=1`` (no
+Every measured run starts the same way: the previous run's 4.6 GB of files deleted, then ``sync``.
+On this virtual machine that state matters: freed memory is handed back to the host after a few
+seconds (virtio-balloon free page reporting), and page cache that lands on handed-back memory costs
+several times more system time to fill (the same 4.6 GB: 2.1-2.4 s written at once after the
+deletion, 2.6 s after 1.1 s, 2.8-3.2 s after 3 s, 3.9-4.8 s after 8 s). The render writes its first
+frame only after its start-up, so its floor is the floor **started as late**: written after waiting
+the render's start-up (the three-frame run's wall time). The floor written at once is printed too.
+A first, **cold** render and a cold floor start after 10 s of idle memory instead (nothing freed
+just before: a user's first render of the day); they are printed apart and not counted in the best.
+Then runs rotate (render, floor at once, floor started as late); the best of REPEATS counts, and the ratio
+is render / floor of the best runs (also the median of the per-run ratios). Goals: render <= 6 s and
+<= 2.5x the floor. The machine's load (``os.getloadavg``) is printed before and after: on a shared
+machine the wall figures move with it, the CPU figures much less. Then where the time goes: the
+start-up (imports, library, rig, the face block's text), and the render with ``--set threads=1`` (no
 write-behind, no normals stage), for goal 5's scaling.
 """
 
@@ -35,6 +43,8 @@ from pathlib import Path
 
 GOAL_SECONDS = 6.0
 GOAL_RATIO = 2.5
+#: idle seconds before the cold runs: enough for freed memory to go back to the host
+COLD_SECONDS = 10.0
 TIMELINE = """schema_version: 1
 timeline: bench_{frames}
 description: {frames} frames at 24 fps (benchmarks/obj_sequence.py)
@@ -109,45 +119,62 @@ def main(argv: list[str] | None = None) -> None:
         face, timeline = make_inputs(tmp, args.frames)
         print(f"refined face: {face.name}, {face.stat().st_size / 1e6:.2f} MB; timeline {args.frames} frames")
         render_cmd = [*cli(), "render", str(timeline), "--face", str(face), "--backend", "obj", "--quiet", "--out"]
-        runs, floors = [], []
-        sizes: list[int] = []
-        for k in range(args.repeats):
-            out = tmp / f"out_{k}"
-            floor_dir = tmp / f"floor_{k}"
-            if sizes:
-                os.sync()
-                floors.append(write_floor(floor_dir, sizes))
-                shutil.rmtree(floor_dir)
-            os.sync()
-            runs.append(timed_child([*render_cmd, str(out)]))
-            files = sorted(out.glob("*.obj"))
-            if len(files) != args.frames:
-                raise SystemExit(f"the render wrote {len(files)} OBJ files, expected {args.frames}")
-            sizes = [p.stat().st_size for p in files]
-            shutil.rmtree(out)
-            if k == 0:  # the first floor needs the sizes: write it right after the first render
-                os.sync()
-                floors.append(write_floor(floor_dir, sizes))
-                shutil.rmtree(floor_dir)
-        total = sum(sizes)
-        best_run = min(runs)
-        best_floor = min(floors)
-        pair = [r[0] / f[0] for r, f in zip(runs, floors)]
-        print(f"bytes: {total / 1e9:.2f} GB in {len(sizes)} files ({total / len(sizes) / 1e6:.2f} MB each)")
-        print(f"end to end (CLI):    best {best_run[0]:6.2f} s wall, {best_run[1]:6.2f} s CPU; "
-              f"all: {', '.join(f'{w:.2f}' for w, _ in runs)} s")
-        print(f"floor (same bytes):  best {best_floor[0]:6.2f} s wall, {best_floor[1]:6.2f} s CPU; "
-              f"all: {', '.join(f'{w:.2f}' for w, _ in floors)} s")
-        print(f"ratio end to end / floor: {best_run[0] / best_floor[0]:.2f} (best / best; median of pairs "
-              f"{statistics.median(pair):.2f}); goal <= {GOAL_RATIO}")
-        print(f"end to end vs goal {GOAL_SECONDS:g} s: {best_run[0] / GOAL_SECONDS:.2f} of it; "
-              f"{best_run[0] / args.frames * 1e3:.1f} ms per frame; {total / best_run[0] / 1e6:.0f} MB/s")
-        # Where the time goes: the start-up (a three-frame render of the same face), and one thread only.
+        # The start-up first: a three-frame render of the same face (imports, library, rig, face block).
         one = tmp / "bench_3.yaml"
         one.write_text(TIMELINE.format(frames=3, first=repr(1 / 24), second=repr(1 / 24)))
         starts = [timed_child([*cli(), "render", str(one), *render_cmd[5:], str(tmp / f"one_{k}")])
                   for k in range(max(2, args.repeats))]
         start = min(starts)
+        runs, at_once, late = [], [], []
+        sizes: list[int] = []
+        previous: Path | None = None
+
+        def fresh_start() -> None:  # what every measured run starts from: the last run's files deleted
+            if previous is not None:
+                shutil.rmtree(previous)
+            os.sync()
+
+        # Cold: nothing freed just before (the machine's memory idle for a while, as for a user's first
+        # render); not counted in the best figures, compared with a floor written after the same idling.
+        os.sync()
+        time.sleep(COLD_SECONDS)
+        previous = tmp / "out_cold"
+        cold = timed_child([*render_cmd, str(previous)])
+        for k in range(args.repeats):
+            fresh_start()
+            previous = tmp / f"out_{k}"
+            runs.append(timed_child([*render_cmd, str(previous)]))
+            files = sorted(previous.glob("*.obj"))
+            if len(files) != args.frames:
+                raise SystemExit(f"the render wrote {len(files)} OBJ files, expected {args.frames}")
+            sizes = [p.stat().st_size for p in files]
+            for floors, wait in ((at_once, 0.0), (late, start[0])):
+                fresh_start()
+                time.sleep(wait)
+                previous = tmp / f"floor_{k}_{len(floors)}_{wait:.0f}"
+                floors.append(write_floor(previous, sizes))
+        fresh_start()
+        time.sleep(COLD_SECONDS)
+        previous = tmp / "floor_cold"
+        cold_floor = write_floor(previous, sizes)
+        fresh_start()
+        total = sum(sizes)
+        best_run, best_late, best_now = min(runs), min(late), min(at_once)
+        pair = [r[0] / f[0] for r, f in zip(runs, late)]
+        print(f"bytes: {total / 1e9:.2f} GB in {len(sizes)} files ({total / len(sizes) / 1e6:.2f} MB each)")
+        print(f"end to end (CLI):    best {best_run[0]:6.2f} s wall, {best_run[1]:6.2f} s CPU; "
+              f"all: {', '.join(f'{w:.2f}' for w, _ in runs)} s")
+        print(f"floor, started {start[0]:.2f} s late (as the render's first frame): best {best_late[0]:6.2f} s wall, "
+              f"{best_late[1]:6.2f} s CPU; all: {', '.join(f'{w:.2f}' for w, _ in late)} s")
+        print(f"floor, written at once:  best {best_now[0]:6.2f} s wall, {best_now[1]:6.2f} s CPU; "
+              f"all: {', '.join(f'{w:.2f}' for w, _ in at_once)} s")
+        print(f"ratio end to end / floor: {best_run[0] / best_late[0]:.2f} (best / best; median of runs "
+              f"{statistics.median(pair):.2f}); goal <= {GOAL_RATIO}; against the floor written at once "
+              f"{best_run[0] / best_now[0]:.2f}")
+        print(f"cold (memory idle {COLD_SECONDS:g} s before, nothing freed): render {cold[0]:6.2f} s wall, "
+              f"{cold[1]:6.2f} s CPU; floor {cold_floor[0]:6.2f} s wall; ratio {cold[0] / cold_floor[0]:.2f}")
+        print(f"end to end vs goal {GOAL_SECONDS:g} s: {best_run[0] / GOAL_SECONDS:.2f} of it; "
+              f"{best_run[0] / args.frames * 1e3:.1f} ms per frame; {total / best_run[0] / 1e6:.0f} MB/s")
         print(f"three frames (start-up): best {start[0]:6.2f} s wall, {start[1]:6.2f} s CPU; so "
               f"{(best_run[0] - start[0]) / max(1, args.frames - 3) * 1e3:.1f} ms per further frame")
         os.sync()

@@ -4,7 +4,8 @@ Blender evaluates at some frames.
 
     python blender_obj_check.py OUT_DIR FRAME [FRAME ...]
 
-Writes OUT_DIR/blender.json (object names, world matrices, vertex counts) and
+Writes OUT_DIR/blender.json (object names, world matrices, vertex counts),
+OUT_DIR/blender_<object>_file.npy (V, 3) the positions Blender read from the file, and
 OUT_DIR/blender_<object>_<frame>.npy (V, 3) evaluated local positions.
 """
 
@@ -31,6 +32,9 @@ def main(out: Path, frames: list[int]) -> None:
             "uv_layers": list(obj.data.uv_layers.keys()),
             "materials": [m.name for m in obj.data.materials],
         }
+        co = np.empty(len(obj.data.vertices) * 3, dtype=np.float32)  # as read from the file, before any modifier
+        obj.data.vertices.foreach_get("co", co)
+        np.save(out / f"blender_{obj.name}_file.npy", co.reshape(-1, 3))
         cache = manifest["caches"].get(obj.name)
         if cache:
             mod = obj.modifiers.new("facs-engine", "MESH_CACHE")

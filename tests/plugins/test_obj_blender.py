@@ -57,6 +57,11 @@ def test_blender_imports_objects_and_plays_the_cache(tmp_path, cache):
     for name in manifest["objects"]:  # objects in file order; their vertices follow one another
         offsets[name] = slice(start, start + manifest["objects"][name])
         start += manifest["objects"][name]
+    # The file's aligned v columns read as the engine reads them (Blender's float32 of the same text).
+    first_file = obj_positions(out / manifest["frames"][0]["file"])
+    for name, rows in offsets.items():
+        read = np.load(out / f"blender_{name}_file.npy")
+        np.testing.assert_allclose(read, first_file[rows], rtol=0, atol=1e-6)
     worst = 0.0
     for k in frames:
         engine = obj_positions(out / manifest["frames"][k]["file"])  # the engine's frame k, metres
