@@ -14,8 +14,8 @@
 Every measured run starts the same way: the previous run's 4.6 GB of files deleted, then ``sync``.
 On this virtual machine that state matters: freed memory is handed back to the host after a few
 seconds (virtio-balloon free page reporting), and page cache that lands on handed-back memory costs
-several times more system time to fill (the same 4.6 GB: 2.1-2.4 s written at once after the
-deletion, 2.6 s after 1.1 s, 2.8-3.2 s after 3 s, 3.9-4.8 s after 8 s). The render writes its first
+several times more system time to fill (``benchmarks/page_cache.py`` measures it: the same 4.6 GB
+take 2-3x longer written 8 s after the deletion than at once). The render writes its first
 frame only after its start-up, so its floor is the floor **started as late**: written after waiting
 the render's start-up (the three-frame run's wall time). The floor written at once is printed too.
 A first, **cold** render and a cold floor start after 10 s of idle memory instead (nothing freed
