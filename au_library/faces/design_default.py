@@ -328,9 +328,18 @@ def build_eye(P: np.ndarray) -> None:
 # Mouth fold: (dy, dz) from the lip contact point at the midline, and at the corner (a small ring)
 MOUTH_FOLD = ["lip_margin_upper", "mouth_u1", "mouth_u2", "mouth_back", "mouth_l2", "mouth_l1",
               "lip_margin_lower"]
-# the margins 0.02 mm apart at the midline: at rest the lips meet (no slit through to the teeth)
-MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
+# The margins 0.02 mm apart at the midline: at rest the lips meet. Where the teeth are (TEETH_FOLD),
+# the inner lower lip behind the contact line runs 5 mm back level with it (mouth_l1: the lips'
+# seal, so a ray through the contact line meets lip, not the upper incisors' edges behind it), then
+# down in front of and under the lower incisors (mouth_l2) to a mouth back 1.6 cm below the lip line;
+# out toward the corner (MOUTH_SIDE) the inner lower lip falls straight away as a plain fold.
+MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (-1.6, -5.5), (-2.6, -1.9), (0.005, -0.5),
              (-0.001, -0.1)]
+MOUTH_SIDE = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
+              (-0.001, -0.1)]
+TEETH_FOLD = (0.65, 0.85)  # fold depth share f over which MOUTH_SIDE turns into MOUTH_MID
+LOWER_ARCH = (2.7, 1.0)   # the lower teeth's arch width and depth, cm: mouth_l2 follows it back, so
+                          # the floor stays under the back teeth when the jaw swings them back
 _RING = [20, 65, 115, 180, -115, -65, -20]
 MOUTH_CORNER = [(0.15 * math.sin(math.radians(a)), -0.22 + 0.15 * math.cos(math.radians(a))) for a in _RING]
 
@@ -347,12 +356,18 @@ def build_mouth(P: np.ndarray, thetas: np.ndarray) -> None:
         f = max(0.0, 1 - (S[0] / xc) ** 2) ** 0.4 if j < COL["mouth_corner"] else 0.0   # full depth well out to the sides
         up, lo = lip_outline(FACE_COL_X[j])
         up0, lo0 = lip_outline(0.0)
-        for name, mid, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_CORNER):
+        g = _smooth(*TEETH_FOLD, f)
+        arch = LOWER_ARCH[1] * (min(FACE_COL_X[j] / (LOWER_ARCH[0] / 2), 1.0)) ** 2
+        for name, m, side, cor in zip(MOUTH_FOLD, MOUTH_MID, MOUTH_SIDE, MOUTH_CORNER):
+            m = (m[0], m[1] - arch) if name == "mouth_l2" else m
+            mid = (g * m[0] + (1 - g) * side[0], g * m[1] + (1 - g) * side[1])
             # the inner lip behind the red is as tall as the red above it: it tapers with the outline
-            k = {"mouth_l1": max(lo / lo0, 0.85)}.get(name, 1.0)
+            k = {"mouth_l1": max(lo / lo0, 0.85), "mouth_l2": max(lo / lo0, 0.85)}.get(name, 1.0)
             dy = cor[0] + f * (k * mid[0] - cor[0])
             if name in ("lip_margin_upper", "lip_margin_lower") and j < COL["mouth_corner"]:
                 dy = mid[0]  # the lips meet along the whole line, not only at the midline
+            if name == "mouth_l1":
+                dy = g * m[0] + (1 - g) * dy  # the seal is level along the teeth, not tapered with the fold
             dz = cor[1] + f * (mid[1] - cor[1])
             P[ROW[name], j] = S + (0.0, dy, dz)
 
@@ -461,15 +476,17 @@ def components(P: np.ndarray) -> dict:
     return {
         "eye": {"kind": "eye", "radius": R_EYE, "iris_radius": 0.6, "pupil_radius": 0.25,
                 "iris_color": [0.32, 0.42, 0.26], "place": {"translate": _r(EYE_C)}, "mirror": True},
-        # incisors 1.5 cm behind the lip contact, 8 mm of crown, their edges 1 mm above the lip line and the lower ones
-        # 2 mm below it (the rest position's freeway space): what a see-through pixel of the closed
-        # lips' contact line meets is the dark gap between the teeth, not a line of teeth
+        # upper incisors 1.5 cm behind the lip contact, 11.5 mm of crown, their edges 2.5 mm below the lip
+        # line (behind the lower lip at rest; they show under the upper lip once the lips part, as
+        # a person's do), rising 5 mm toward the last teeth (the incisal curve: out where the
+        # lips' seal ends they stay above the lip line); the lower edges 4 mm below it (the rest
+        # position's freeway space), so the lower lip covers them until the jaw drops far
         "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
-                        "arch_depth": 1.3, "height": 0.8,
+                        "arch_depth": 1.3, "height": 1.15, "edge_rise": 0.52,
                         "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
-        "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": 2.7,
-                        "arch_depth": 1.0, "height": 0.9,
-                        "place": {"translate": _r(lip + (0.0, -1.12, -1.75))}},
+        "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": LOWER_ARCH[0],
+                        "arch_depth": LOWER_ARCH[1], "height": 0.9,
+                        "place": {"translate": _r(lip + (0.0, -1.3, -1.75))}},
     }
 
 

@@ -79,7 +79,8 @@ def eyeball(spec: EyeComponent, segments: int = 32) -> ComponentGeometry:
 def teeth_row(spec: TeethComponent) -> ComponentGeometry:
     """``spec.count`` tapered boxes along a parabolic arch; the front centre at the origin, the arch toward -z.
 
-    Skull-attached teeth grow downward from y = 0, jaw-attached ones upward.
+    Skull-attached teeth grow downward from y = 0, jaw-attached ones upward; a tooth at arch
+    position x is ``spec.edge_rise * (x / half width)**2`` shorter than ``spec.height`` (the incisal curve).
     """
     half_w, depth, h = spec.arch_width / 2, spec.arch_depth, spec.height
     sign = -1.0 if spec.attach == "skull" else 1.0
@@ -99,7 +100,8 @@ def teeth_row(spec: TeethComponent) -> ComponentGeometry:
         normal = np.array([-tangent[2], 0.0, tangent[0]])  # outward (toward +z at the front)
         centre = np.array([cx[k], 0.0, cz[k]])
         base = len(verts)
-        for level, (y, taper) in enumerate(((0.0, 1.0), (sign * h, 0.8))):
+        crown = h - spec.edge_rise * (cx[k] / half_w) ** 2
+        for level, (y, taper) in enumerate(((0.0, 1.0), (sign * crown, 0.8))):
             for du, dv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
                 p = centre + tangent * du * tooth_w / 2 * taper + normal * dv * thick / 2 * taper
                 verts.append(p + np.array([0.0, y, 0.0]))

@@ -134,7 +134,15 @@ class TeethComponent(Strict):
     arch_width: float = Field(gt=0, description="width of the arch between the last teeth, cm")
     arch_depth: float = Field(gt=0, description="front-to-back depth of the arch, cm")
     height: float = Field(gt=0, description="crown height, cm (grows downward for skull teeth, upward for jaw)")
+    edge_rise: float = Field(0.0, ge=0, description="how much shorter the crowns at the arch's ends are than at its "
+                             "front, cm: the incisal curve (the free edges rise as x^2 toward the back teeth)")
     place: Transform = Field(description="places the arch's front centre")
+
+    @model_validator(mode="after")
+    def _edge(self) -> "TeethComponent":
+        if self.edge_rise >= self.height:
+            raise ValueError("need edge_rise < height")
+        return self
 
 
 Component = Annotated[EyeComponent | TeethComponent, Field(discriminator="kind")]
