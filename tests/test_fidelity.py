@@ -209,6 +209,44 @@ def test_au25_shows_the_teeth(rig, renderer):
     assert parted > rest + 150
 
 
+def _visible_teeth(rig, renderer, aus, part: str) -> np.ndarray:
+    """(H, W) bool: teeth pixels of a front render of the mouth that change when ``part`` is taken away,
+    i.e. what a viewer sees of that row of teeth (not hidden by the lips or the other row)."""
+    gl, r = renderer
+    y = float(rig.landmark(rig.rest, "upper_lip_centre")[1])
+    cam = gl.Camera((0.0, y, 8.0), 0.0, 0.0, 60.0, True, 3.0, 30.0, 20.0)
+    v = posed(rig, aus)
+    s, e = rig.mesh.part(part).vertices
+    away = v.copy()
+    away[s:e, 2] -= 100.0  # behind the far clip plane
+    img, bare = r.image(v, cam), r.image(away, cam)
+    return _classes(img)["teeth"] & (np.abs(img.astype(np.int16) - bare).sum(-1) > 30)
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("aus", [None, "AU23", "AU24"])
+def test_closed_lips_hide_the_upper_incisors(rig, renderer, aus):
+    """Their edges lie below the lip line, behind the lower lip: at rest nothing of them shows."""
+    assert _visible_teeth(rig, renderer, aus, "upper_teeth").sum() == 0
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("aus", ["AU26", "AU25+AU26", "AU27"])
+def test_open_mouth_shows_the_upper_incisors(rig, renderer, aus):
+    """Lips parted or jaw dropped: the edges of the upper incisors show below the upper lip, as a person's
+    do (a band of teeth at least 1.5 mm tall across the front teeth, at least 2 cm wide), while the lower
+    lip covers most of the lower ones in a jaw drop (AU26) without parted lips."""
+    cm = 6.0 / 320  # per pixel: half height 3 cm over 320 px
+    up = _visible_teeth(rig, renderer, aus, "upper_teeth")
+    cols = np.nonzero(up.any(0))[0]
+    assert len(cols), f"{aus}: no upper teeth in sight"
+    assert (cols[-1] - cols[0] + 1) * cm >= 2.0
+    front = up[:, 160 - 27 : 160 + 27].sum(0)  # the central incisors, 1 cm either side of the midline
+    assert np.median(front) * cm >= 0.15
+    if aus == "AU26":
+        assert _visible_teeth(rig, renderer, aus, "lower_teeth").sum() < up.sum()
+
+
 @pytest.fixture(scope="module")
 def mapped(rig, renderer):
     """A renderer with the face's colour and wrinkle maps (the painted eyebrows)."""
