@@ -158,8 +158,8 @@ components:
     count: 10
     arch_width: 3.2
     arch_depth: 1.3
-    height: 1.15
-    edge_rise: 0.52
+    height: 1.2
+    edge_rise: 0.6
     place: {translate: [0.0, -6.199, 8.303]}
   lower_teeth:
     kind: teeth
@@ -168,7 +168,7 @@ components:
     arch_width: 2.7
     arch_depth: 1.0
     height: 0.9
-    place: {translate: [0.0, -8.399, 8.053]}
+    place: {translate: [0.0, -8.449, 8.053]}
 skin_materials:  # the red of the lips: upper border to lower vermilion, out to the mouth corner
   lips:
     - {rows: [33, 42], cols: [0, 7]}

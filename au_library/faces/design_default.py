@@ -476,17 +476,17 @@ def components(P: np.ndarray) -> dict:
     return {
         "eye": {"kind": "eye", "radius": R_EYE, "iris_radius": 0.6, "pupil_radius": 0.25,
                 "iris_color": [0.32, 0.42, 0.26], "place": {"translate": _r(EYE_C)}, "mirror": True},
-        # upper incisors 1.5 cm behind the lip contact, 11.5 mm of crown, their edges 2.5 mm below the lip
+        # upper incisors 1.5 cm behind the lip contact, 12 mm of crown, their edges 3 mm below the lip
         # line (behind the lower lip at rest; they show under the upper lip once the lips part, as
-        # a person's do), rising 5 mm toward the last teeth (the incisal curve: out where the
-        # lips' seal ends they stay above the lip line); the lower edges 4 mm below it (the rest
+        # a person's do), rising 6 mm toward the last teeth (the incisal curve: out where the
+        # lips' seal ends they stay above the lip line); the lower edges 4.5 mm below it (the rest
         # position's freeway space), so the lower lip covers them until the jaw drops far
         "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
-                        "arch_depth": 1.3, "height": 1.15, "edge_rise": 0.52,
+                        "arch_depth": 1.3, "height": 1.2, "edge_rise": 0.6,
                         "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
         "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": LOWER_ARCH[0],
                         "arch_depth": LOWER_ARCH[1], "height": 0.9,
-                        "place": {"translate": _r(lip + (0.0, -1.3, -1.75))}},
+                        "place": {"translate": _r(lip + (0.0, -1.35, -1.75))}},
     }
 
 
