@@ -118,3 +118,5 @@ def test_aligned_rejects_a_narrow_width_and_too_large_values():
     with pytest.raises(FacsError, match="too large"):
         int_digits(np.array([[1e12, 0, 0]]), 9)
     assert format_aligned(b"vn", np.zeros((0, 3)), 4, 1).shape == (0, 2 + 3 * 8 + 1)
+    with pytest.raises(ValueError, match="C-contiguous"):  # a copy would be filled, not the caller's rows
+        format_aligned(b"v", x, 1, 2, out=np.zeros((1, 40), dtype=np.uint8)[:, ::2])

@@ -87,6 +87,8 @@ def _template(prefix: bytes, line_w: int) -> np.ndarray:
 
 def _fill(template: np.ndarray, rows: int, out: np.ndarray | None = None) -> np.ndarray:
     """(rows, W) uint8 lines filled with ``template`` (into ``out``, C-contiguous, when given)."""
+    if out is not None and not (out.flags.c_contiguous and out.dtype == np.uint8):
+        raise ValueError("out must be a C-contiguous uint8 array")  # reshape(-1) below must be a view
     grid = np.empty((rows, len(template)), dtype=np.uint8) if out is None else out
     # Doubling copies of the first row: broadcasting a short row over many is ~10x slower in numpy.
     flat = grid.reshape(-1)
