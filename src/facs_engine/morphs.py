@@ -100,7 +100,7 @@ class MorphRig:
         matrix = rig.operator.matrix
         rest = rig.rest
         nonlinear = np.zeros(len(rig.actuators), dtype=bool)
-        nonlinear[[k for k, _ in rig._nonlinear]] = True
+        nonlinear[list(rig.nonlinear_actuators)] = True
         for a, n in enumerate(rig.au_numbers):
             if n in rig.unavailable:
                 continue
@@ -203,7 +203,7 @@ class MorphRig:
         rig, mesh, N = self.rig, self.rig.mesh, self.levels
         V = len(mesh.rest)
         neck_pivot = np.asarray(rig.face.neck.pivot, dtype=np.float64) if rig.face.neck is not None else np.zeros(3)
-        w_neck = rig._neck_weights.copy() if rig.face.neck is not None else np.ones(V)
+        w_neck = rig.neck_weights if rig.face.neck is not None else np.ones(V)
         w_jaw = np.zeros(V)
         jaw = rig.jaw
         if jaw is not None:

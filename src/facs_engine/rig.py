@@ -335,6 +335,16 @@ class Rig:
         """(V, 3) float32 rest positions."""
         return self._rest32.copy()
 
+    @property
+    def nonlinear_actuators(self) -> tuple[int, ...]:
+        """Indices (into ``actuators``) of the actuators outside the linear operator (sphincters, the jaw...)."""
+        return tuple(k for k, _ in self._nonlinear)
+
+    @property
+    def neck_weights(self) -> np.ndarray:
+        """(V,) float64 copy of each vertex's share of a head motion (AU51-58): see :func:`neck_weights`."""
+        return self._neck_weights.copy()
+
     def landmark(self, vertices: np.ndarray, name: str) -> np.ndarray:
         """(3,) position of landmark ``name`` ("mouth_corner.L", "mouth_corner.R" or a midline name)."""
         base, _, side = name.partition(".")
