@@ -338,6 +338,7 @@ MOUTH_MID = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (-1.6, -5.5), (-2.6, -1
 MOUTH_SIDE = [(0.001, -0.1), (1.15, -0.95), (1.55, -3.1), (0.0, -4.9), (-1.8, -3.1), (-1.35, -0.9),
               (-0.001, -0.1)]
 TEETH_FOLD = (0.65, 0.85)  # fold depth share f over which MOUTH_SIDE turns into MOUTH_MID
+UPPER_ARCH_WIDTH = 3.2    # cm, the upper teeth's arch
 LOWER_ARCH = (2.7, 1.0)   # the lower teeth's arch width and depth, cm: mouth_l2 follows it back, so
                           # the floor stays under the back teeth when the jaw swings them back
 _RING = [20, 65, 115, 180, -115, -65, -20]
@@ -481,7 +482,7 @@ def components(P: np.ndarray) -> dict:
         # a person's do), rising 6 mm toward the last teeth (the incisal curve: out where the
         # lips' seal ends they stay above the lip line); the lower edges 4.5 mm below it (the rest
         # position's freeway space), so the lower lip covers them until the jaw drops far
-        "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": 3.2,
+        "upper_teeth": {"kind": "teeth", "attach": "skull", "count": 10, "arch_width": UPPER_ARCH_WIDTH,
                         "arch_depth": 1.3, "height": 1.2, "edge_rise": 0.6,
                         "place": {"translate": _r(lip + (0.0, 0.9, -1.5))}},
         "lower_teeth": {"kind": "teeth", "attach": "jaw", "count": 8, "arch_width": LOWER_ARCH[0],
@@ -496,6 +497,28 @@ JAW_PIVOT = (0.0, -3.2, 1.0)
 NECK_PIVOT = (0.0, -9.5, -2.0)   # lower cervical spine, behind the throat
 
 
+#: The open mouth's outline: its height at x is (1 - (x/corner)^2)^JAW_LENS of the midline's, between a
+#: parabola's pointed ends (1) and an ellipse's (0.5); outside the corner the blend dies over 3 columns.
+JAW_LENS = 0.75
+JAW_CORNER_OUT = (1.0, 0.6, 0.3, 0.1)   # col 8 turns with the corner's 3 mm ring, so no thin triangle flips
+
+
+def jaw_corner(P: np.ndarray) -> dict:
+    """The lips' meeting at the corner: the margins there turn with half the jaw's angle, so the corner
+    stays a point, and toward the midline the lower lip takes the jaw's full turn and the upper lip none
+    along a lens-shaped profile (the corner's own column gets 1)."""
+    c = COL["mouth_corner"]
+    t = np.clip(P[ROW["lip_margin_upper"], :c, 0] / MOUTH_CORNER_X, 0.0, 1.0)
+    inside = 1.0 - (1.0 - t ** 2) ** JAW_LENS
+    # The fold's rows between the margins lie over the teeth (which turn rigidly with the skull or the
+    # jaw, and sheared fold rows beside them flip under AU15+27): only the corner's ring blends.
+    out = (1.0, *JAW_CORNER_OUT)
+    return {"rows": [ROW["lip_margin_upper"], ROW["lip_margin_lower"]],
+            "col_factors": [round(float(v), 3) for v in (*inside, *out)],
+            "fold_col_factors": [0.0] * c + list(out),
+            "fade_rows": 2, "weight": 0.5}
+
+
 def jaw(P: np.ndarray, thetas: np.ndarray, lm: dict) -> dict:
     return {
         "pivot": list(JAW_PIVOT), "axis": [1.0, 0.0, 0.0],
@@ -504,6 +527,7 @@ def jaw(P: np.ndarray, thetas: np.ndarray, lm: dict) -> dict:
         # jaw (AU27) shears the cheek and compresses the skin under the chin instead of folding it.
         "block": {"rows": [ROW["mouth_back"], ROW["neck_0"]], "cols": [0, lm["jaw_angle"][1] + 5]},
         "falloff_rows": 1, "falloff_bottom_rows": 6, "falloff_cols": 9, "max_open_deg": 30.0,
+        "lip_corner": jaw_corner(P),
     }
 
 

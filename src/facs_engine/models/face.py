@@ -148,6 +148,36 @@ class TeethComponent(Strict):
 Component = Annotated[EyeComponent | TeethComponent, Field(discriminator="kind")]
 
 
+class JawCorner(Strict):
+    """Where the lips meet at the mouth corners, the jaw's weight blended toward one shared value.
+
+    A vertex at (row, col) gets ``w' = (1 - g) w + g weight``, with ``g = col_factors[col]`` inside
+    ``rows`` (``fold_col_factors[col]`` in the mouth fold's rows between them, which the teeth are
+    behind) and fading linearly to 0 over ``fade_rows`` rows above and below them: at the corner
+    (factor 1) the upper and lower lip margins turn by the same angle, so the commissure stays a point,
+    and a factor rising smoothly toward the corner curves the open mouth's lip edges into an oval.
+    """
+
+    rows: tuple[Annotated[int, Field(ge=0)], Annotated[int, Field(ge=0)]] = Field(
+        description="[upper lip margin, lower lip margin] rows, inclusive (the mouth fold between them)"
+    )
+    col_factors: list[Annotated[float, Field(ge=0.0, le=1.0)]] = Field(
+        min_length=1, description="blend factor per column from column 0 (1 at the corner); 0 past the list"
+    )
+    fold_col_factors: list[Annotated[float, Field(ge=0.0, le=1.0)]] | None = Field(
+        None, description="the factors of the fold rows strictly between `rows` (kept off the teeth); "
+                          "default col_factors"
+    )
+    fade_rows: int = Field(0, ge=0, description="rows above and below `rows` over which the factor fades out")
+    weight: float = Field(0.5, ge=0.0, le=1.0, description="the shared weight at the corner")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "JawCorner":
+        if self.rows[0] > self.rows[1]:
+            raise ValueError(f"rows must be [first, last] with first <= last, got {list(self.rows)}")
+        return self
+
+
 class Jaw(Strict):
     """The mandible: a rotation of the jaw skin block about the jaw axis, with a falloff at its edges."""
 
@@ -158,6 +188,7 @@ class Jaw(Strict):
     falloff_bottom_rows: int = Field(2, ge=0, description="rows over which the weight fades out at the bottom edge")
     falloff_cols: int = Field(2, ge=0, description="columns over which the weight fades at the side edge")
     max_open_deg: float = Field(30.0, gt=0, le=60, description="largest opening angle; beyond it the jaw clamps")
+    lip_corner: JawCorner | None = Field(None, description="the weights blended at the mouth corners")
 
     @field_validator("axis")
     @classmethod
