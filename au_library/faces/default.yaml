@@ -180,7 +180,7 @@ jaw:
   falloff_bottom_rows: 6
   falloff_cols: 9
   max_open_deg: 30.0
-  lip_corner: {rows: [35, 41], col_factors: [0.0, 0.017, 0.07, 0.158, 0.283, 0.449, 0.622, 1.0, 1.0, 0.6, 0.3, 0.1], fold_col_factors: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.6, 0.3, 0.1], fade_rows: 2, weight: 0.5}
+  lip_corner: {rows: [35, 41], col_factors: [0.0, 0.017, 0.07, 0.158, 0.283, 0.449, 0.622, 1.0, 1.0, 0.8, 0.6, 0.42, 0.27, 0.15, 0.06], fold_col_factors: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.8, 0.6, 0.42, 0.27, 0.15, 0.06], fade_rows: 4, weight: 0.5}
 neck:
   pivot: [0.0, -9.5, -2.0]
 muscles:

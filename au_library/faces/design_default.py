@@ -500,7 +500,7 @@ NECK_PIVOT = (0.0, -9.5, -2.0)   # lower cervical spine, behind the throat
 #: The open mouth's outline: its height at x is (1 - (x/corner)^2)^JAW_LENS of the midline's, between a
 #: parabola's pointed ends (1) and an ellipse's (0.5); outside the corner the blend dies over 3 columns.
 JAW_LENS = 0.75
-JAW_CORNER_OUT = (1.0, 0.6, 0.3, 0.1)   # col 8 turns with the corner's 3 mm ring, so no thin triangle flips
+JAW_CORNER_OUT = (1.0, 0.8, 0.6, 0.42, 0.27, 0.15, 0.06)   # col 8 turns with the corner's 3 mm ring, so no thin triangle flips
 
 
 def jaw_corner(P: np.ndarray) -> dict:
@@ -516,7 +516,7 @@ def jaw_corner(P: np.ndarray) -> dict:
     return {"rows": [ROW["lip_margin_upper"], ROW["lip_margin_lower"]],
             "col_factors": [round(float(v), 3) for v in (*inside, *out)],
             "fold_col_factors": [0.0] * c + list(out),
-            "fade_rows": 2, "weight": 0.5}
+            "fade_rows": 4, "weight": 0.5}
 
 
 def jaw(P: np.ndarray, thetas: np.ndarray, lm: dict) -> dict:
