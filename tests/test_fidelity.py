@@ -112,6 +112,20 @@ def test_au25_parts_the_lips(rig):
     assert max(gap.values()) >= 0.10 * mouth_width(rig)
 
 
+@pytest.mark.parametrize("aus", ["AU26", "AU27", "AU25+AU26"])
+def test_open_mouth_is_an_oval_with_the_corners_together(rig, aus):
+    """A dropped jaw opens an oval, not a box: the lip corners stay together as a point (their margins
+    within 2 mm vertically), the opening is tallest near the midline and lowers steadily toward the
+    corners, and at 70 % of the half width it is clearly lower than at the midline (an ellipse: 71 %;
+    a box cut into the face: ~100 %)."""
+    gaps = margin_gaps(rig, aus)
+    x, h = np.array([g[0] for g in gaps]), np.array([g[1] for g in gaps])
+    assert h[-1] <= 0.2, f"{aus}: the corner's margins are {10 * h[-1]:.1f} mm apart"
+    top = int(np.argmax(h))
+    assert x[top] <= 0.3 * x[-1] and (np.diff(h[top:]) <= 0).all(), f"{aus}: gaps {np.round(10 * h, 1)} mm"
+    assert np.interp(0.7 * x[-1], x, h) <= 0.8 * h[0]
+
+
 def test_au18_puckers_narrow_and_forward(rig):
     assert mouth_width(rig, "AU18") <= 0.75 * mouth_width(rig)
     assert lips_forward(rig, "AU18") >= 0.6

@@ -173,6 +173,33 @@ def test_jaw_edge_ramp():
     assert w.tolist() == [0, 0, 0.5, 1, 1, 1, 1, 0.75, 0.5, 0.25, 0, 0]
 
 
+def test_jaw_corner_blend():
+    from facs_engine.jaw import corner_blend
+
+    rows = np.array([3, 4, 5, 6, 7, 8, 9, 5, 5, 6])
+    cols = np.array([2, 2, 2, 2, 2, 2, 2, 0, 9, 1])
+    g = corner_blend(rows, cols, (5, 7), 1, [0.0, 0.4, 1.0], fold_col_factors=[0.0, 0.0, 1.0])
+    # fading over 1 row above and below the corner rows; 0 past the list's end; the fold row 6 reads its own list
+    assert g.tolist() == [0.0, 0.5, 1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0]
+
+
+def test_jaw_lip_corner_turns_both_margins_alike(tiny_face):
+    """With a lip_corner blend the corner column's rows all get the shared weight; elsewhere the block's."""
+    from facs_engine.jaw import JawRig
+    from facs_engine.lattice import build_topology
+    from facs_engine.models.face import JawCorner
+
+    jaw = tiny_face.jaw.model_copy(update={"lip_corner": JawCorner(rows=(2, 4), col_factors=[0.0, 1.0])})
+    n, m = tiny_face.lattice.shape[:2]
+    topo = build_topology(n, m)
+    plain, blended = JawRig.compile(tiny_face.jaw, topo), JawRig.compile(jaw, topo)
+    w0 = dict(zip(plain.vertices.tolist(), plain.weights.tolist()))
+    w1 = dict(zip(blended.vertices.tolist(), blended.weights.tolist()))
+    for r in (2, 3, 4):
+        assert w1[topo.index(r, 1)] == pytest.approx(0.5)
+    assert w1.get(topo.index(3, 0), 0.0) == pytest.approx(w0.get(topo.index(3, 0), 0.0))  # factor 0: unchanged
+
+
 def test_face_file_subdivision_is_applied_at_compile(tiny_face):
     refined = type(tiny_face).model_validate({**tiny_face.model_dump(), "subdivision": [{"rows": [1, 6], "levels": 1}]})
     coarse_rig = load_rig(tiny_face, aus=AUS, plugins=BUILTIN)

@@ -627,3 +627,28 @@ def test_default_face_rig_after_refinement_moves_landmarks_alike():
     # a lid margin, the eye corner where the lid block ends), where a cut point has no exact
     # counterpart: the new point half a cut away lies on the other side of the jump.
     assert np.percentile(errors, 90) <= 0.05 and np.percentile(errors, 99) <= 0.25 and errors.max() <= 0.5
+
+
+def test_the_jaw_lip_corner_keeps_its_weights():
+    """A refined face's jaw weights with a lip-corner blend lie between those of the coarse points round
+    each new point (both are linear along the lattice), and the blend still reaches the new points."""
+    d = tiny_face_dict(10, 9)
+    d["jaw"]["lip_corner"] = {"rows": [4, 6], "col_factors": [0.0, 0.5, 1.0], "fade_rows": 1}
+    face = FaceRig.model_validate(d)
+    r = refine(face, [{"rows": [2, 9], "cols": [0, 8], "levels": 1}])
+    aus = {26: ActionUnit(au=26, name="Jaw Drop", rotations={"jaw": 12})}
+    rig0, rig1 = load_rig(face, aus=aus, plugins=BUILTIN), load_rig(r.face, aus=aus, plugins=BUILTIN)
+    w0 = dict(zip(rig0.jaw.vertices.tolist(), rig0.jaw.weights.tolist()))
+    w1 = dict(zip(rig1.jaw.vertices.tolist(), rig1.jaw.weights.tolist()))
+    t0, t1 = rig0.mesh.skin, rig1.mesh.skin
+    blended = 0
+    for ii, pr in enumerate(r.row_params):
+        if not 3 <= pr <= 7:  # the corner rows with their fade (the block's own edges are tested above)
+            continue
+        for jj, pc in enumerate(r.col_params[:8]):
+            around = [w0.get(t0.index(i, j), 0.0) for i in {int(np.floor(pr)), int(np.ceil(pr))}
+                      for j in {int(np.floor(pc)), int(np.ceil(pc))}]
+            w = w1.get(t1.index(ii, jj), 0.0)
+            assert min(around) - 0.05 <= w <= max(around) + 0.05, (pr, pc, w, around)  # ramps re-discretized
+            blended += 4 <= pr <= 6 and 0 < w < 1
+    assert blended >= 4

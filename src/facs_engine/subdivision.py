@@ -312,6 +312,22 @@ def _resample(weights: list, first: int, new_first: int, new_last: int, params: 
     return [float(v) for v in np.interp(x, np.arange(len(w)), w, left=float(w[0]), right=0.0)]
 
 
+def map_lip_corner(lc, rp: np.ndarray, cp: np.ndarray) -> dict:
+    """A jaw's ``lip_corner`` on the new lattice: its margin rows to the nearest new rows, the per-column
+    factors resampled at the new columns (from column 0), the fade over the same design rows above."""
+    top, bottom = map_range(rp, *lc.rows)
+
+    def cols(factors: list) -> list[float]:
+        last = min(nearest_index(cp, len(factors)), len(cp) - 1)
+        return _resample(factors, 0, 0, last, cp)
+
+    out = {"rows": [top, bottom], "col_factors": cols(lc.col_factors), "weight": lc.weight,
+           "fade_rows": map_falloff(rp, lc.rows[0], top, lc.fade_rows, -1)}
+    if lc.fold_col_factors is not None:
+        out["fold_col_factors"] = cols(lc.fold_col_factors)
+    return out
+
+
 def remap_params(params: dict, old_block, new_block: dict, rp: np.ndarray, cp: np.ndarray) -> dict:
     """Remap the lattice indices inside an actuator's ``params`` by the naming convention:
 
@@ -419,6 +435,8 @@ def refine(face: FaceRig, steps: Iterable[Any] | None = None, *, validate: bool 
         jaw["falloff_rows"] = map_falloff(rp, j.block.rows[0], nb["rows"][0], j.falloff_rows, +1)
         jaw["falloff_bottom_rows"] = map_falloff(rp, j.block.rows[1], nb["rows"][1], j.falloff_bottom_rows, -1)
         jaw["falloff_cols"] = map_falloff(cp, j.block.cols[1], nb["cols"][1], j.falloff_cols, -1)
+        if j.lip_corner is not None:
+            jaw["lip_corner"] = map_lip_corner(j.lip_corner, rp, cp)
 
     if validate:
         d = face.model_dump(exclude_unset=True)
