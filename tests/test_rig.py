@@ -176,11 +176,13 @@ def test_jaw_edge_ramp():
 def test_jaw_corner_blend():
     from facs_engine.jaw import corner_blend
 
-    rows = np.array([3, 4, 5, 6, 7, 8, 9, 5, 5, 6])
-    cols = np.array([2, 2, 2, 2, 2, 2, 2, 0, 9, 1])
-    g = corner_blend(rows, cols, (5, 7), 1, [0.0, 0.4, 1.0], fold_col_factors=[0.0, 0.0, 1.0])
-    # fading over 1 row above and below the corner rows; 0 past the list's end; the fold row 6 reads its own list
-    assert g.tolist() == [0.0, 0.5, 1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0]
+    rows = np.array([3, 4, 5, 6, 7, 8, 9, 5, 5, 6, 7, 4])
+    cols = np.array([2, 2, 2, 2, 2, 2, 2, 0, 9, 1, 1, 1])
+    g = corner_blend(rows, cols, (5, 7), 1, [0.0, 0.4, 1.0], fold_col_factors=[0.0, 0.0, 1.0],
+                     upper_col_factors=[0.0, 0.2, 1.0])
+    # fading over 1 row above and below the corner rows; 0 past the list's end; the fold row 6 and the
+    # upper rows 4-5 read their own lists
+    assert g.tolist() == pytest.approx([0.0, 0.5, 1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.4, 0.1])
 
 
 def test_jaw_lip_corner_turns_both_margins_alike(tiny_face):

@@ -505,17 +505,24 @@ JAW_CORNER_OUT = (1.0, 0.8, 0.6, 0.42, 0.27, 0.15, 0.06)   # col 8 turns with th
 
 def jaw_corner(P: np.ndarray) -> dict:
     """The lips' meeting at the corner: the margins there turn with half the jaw's angle, so the corner
-    stays a point, and toward the midline the lower lip takes the jaw's full turn and the upper lip none
-    along a lens-shaped profile (the corner's own column gets 1)."""
+    stays a point. Toward the midline the upper lip soon takes almost none of the jaw's turn (it keeps
+    off the upper incisors, which show under it) and the lower lip rises to the full turn, together
+    opening a lens: height (1 - (x/corner)^2)^JAW_LENS of the midline's (the corner's own column gets 1)."""
     c = COL["mouth_corner"]
-    t = np.clip(P[ROW["lip_margin_upper"], :c, 0] / MOUTH_CORNER_X, 0.0, 1.0)
-    inside = 1.0 - (1.0 - t ** 2) ** JAW_LENS
+    x = P[ROW["lip_margin_upper"], :c, 0]
+    t = np.clip(x / MOUTH_CORNER_X, 0.0, 1.0)
+    closed = 1.0 - (1.0 - t ** 2) ** JAW_LENS   # 1 - height: the upper's and the lower's factors average it
+    upper = closed ** 2   # rising later than the lower lip's: the upper incisors show beside the midline
+    lower = np.clip(2.0 * closed - upper, 0.0, 1.0)
     # The fold's rows between the margins lie over the teeth (which turn rigidly with the skull or the
     # jaw, and sheared fold rows beside them flip under AU15+27): only the corner's ring blends.
     out = (1.0, *JAW_CORNER_OUT)
+
+    def listed(f) -> list[float]:
+        return [round(float(v), 3) for v in (*f, *out)]
+
     return {"rows": [ROW["lip_margin_upper"], ROW["lip_margin_lower"]],
-            "col_factors": [round(float(v), 3) for v in (*inside, *out)],
-            "fold_col_factors": [0.0] * c + list(out),
+            "col_factors": listed(lower), "upper_col_factors": listed(upper), "fold_col_factors": listed([0.0] * c),
             "fade_rows": 4, "weight": 0.5}
 
 

@@ -32,21 +32,22 @@ def edge_ramp(index: np.ndarray, first: int, last: int, fade_first: int, fade_la
 
 
 def corner_blend(rows: np.ndarray, cols: np.ndarray, corner_rows: tuple[int, int], fade_rows: int,
-                 col_factors: list[float], fold_col_factors: list[float] | None = None) -> np.ndarray:
+                 col_factors: list[float], fold_col_factors: list[float] | None = None,
+                 upper_col_factors: list[float] | None = None) -> np.ndarray:
     """(K,) float64 blend factor in [0, 1] of the mouth-corner weight for vertices at lattice (rows, cols).
 
     ``col_factors[col]`` (0 past the list's end) in the rows ``corner_rows`` themselves and outside them,
     fading linearly to 0 over ``fade_rows`` rows above and below (the first row outside gets
-    ``fade_rows / (fade_rows + 1)``); ``fold_col_factors[col]`` (default ``col_factors``) strictly between.
+    ``fade_rows / (fade_rows + 1)``); ``fold_col_factors[col]`` strictly between them and
+    ``upper_col_factors[col]`` from the first of them up (each defaults to ``col_factors``).
     """
-    def by_col(factors: list[float]) -> np.ndarray:
-        f = np.asarray(list(factors) + [0.0], dtype=np.float64)
+    def by_col(factors: list[float] | None) -> np.ndarray:
+        f = np.asarray(list(col_factors if factors is None else factors) + [0.0], dtype=np.float64)
         return f[np.minimum(np.asarray(cols), len(f) - 1)]
 
     r = np.asarray(rows, dtype=np.float64)
-    fold = (r > corner_rows[0]) & (r < corner_rows[1])
-    by_col = np.where(fold, by_col(fold_col_factors if fold_col_factors is not None else col_factors),
-                      by_col(col_factors))
+    fold, upper = (r > corner_rows[0]) & (r < corner_rows[1]), r <= corner_rows[0]
+    by_col = np.select([fold, upper], [by_col(fold_col_factors), by_col(upper_col_factors)], by_col(None))
     off = np.maximum(corner_rows[0] - r, 0.0) + np.maximum(r - corner_rows[1], 0.0)
     return by_col * np.clip(1.0 - off / (fade_rows + 1), 0.0, 1.0)
 
@@ -73,7 +74,7 @@ class JawRig:
         blocks = [(b.rows, b.cols)]
         if lc is not None:  # the corner region reaches above the block (the upper lip)
             top, bottom = max(lc.rows[0] - lc.fade_rows, 0), min(lc.rows[1] + lc.fade_rows, topo.n_rows - 1)
-            width = max(len(lc.col_factors), len(lc.fold_col_factors or []))
+            width = max(len(f or []) for f in (lc.col_factors, lc.fold_col_factors, lc.upper_col_factors))
             blocks.append(((top, bottom), (0, min(width, topo.n_cols) - 1)))
         idx = np.unique(np.concatenate(
             [topo.block_vertices(r, c, side) for r, c in blocks for side in (LEFT, RIGHT)]
@@ -85,7 +86,8 @@ class JawRig:
         w_cols = edge_ramp(cols, b.cols[0], b.cols[1], fade_inner, jaw.falloff_cols)
         w = w_rows * w_cols
         if lc is not None:
-            g = corner_blend(rows, cols, lc.rows, lc.fade_rows, lc.col_factors, lc.fold_col_factors)
+            g = corner_blend(rows, cols, lc.rows, lc.fade_rows, lc.col_factors, lc.fold_col_factors,
+                             lc.upper_col_factors)
             w = (1.0 - g) * w + g * lc.weight
         keep = w > 0
         axis = np.asarray(jaw.axis, dtype=np.float64)

@@ -323,8 +323,9 @@ def map_lip_corner(lc, rp: np.ndarray, cp: np.ndarray) -> dict:
 
     out = {"rows": [top, bottom], "col_factors": cols(lc.col_factors), "weight": lc.weight,
            "fade_rows": map_falloff(rp, lc.rows[0], top, lc.fade_rows, -1)}
-    if lc.fold_col_factors is not None:
-        out["fold_col_factors"] = cols(lc.fold_col_factors)
+    for key in ("fold_col_factors", "upper_col_factors"):
+        if getattr(lc, key) is not None:
+            out[key] = cols(getattr(lc, key))
     return out
 
 

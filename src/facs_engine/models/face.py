@@ -153,7 +153,7 @@ class JawCorner(Strict):
 
     A vertex at (row, col) gets ``w' = (1 - g) w + g weight``, with ``g = col_factors[col]`` inside
     ``rows`` (``fold_col_factors[col]`` in the mouth fold's rows between them, which the teeth are
-    behind) and fading linearly to 0 over ``fade_rows`` rows above and below them: at the corner
+    behind; ``upper_col_factors[col]`` in the upper lip, which the upper incisors show under) and fading linearly to 0 over ``fade_rows`` rows above and below them: at the corner
     (factor 1) the upper and lower lip margins turn by the same angle, so the commissure stays a point,
     and a factor rising smoothly toward the corner curves the open mouth's lip edges into an oval.
     """
@@ -167,6 +167,9 @@ class JawCorner(Strict):
     fold_col_factors: list[Annotated[float, Field(ge=0.0, le=1.0)]] | None = Field(
         None, description="the factors of the fold rows strictly between `rows` (kept off the teeth); "
                           "default col_factors"
+    )
+    upper_col_factors: list[Annotated[float, Field(ge=0.0, le=1.0)]] | None = Field(
+        None, description="the factors of the upper lip (the first of `rows` and above); default col_factors"
     )
     fade_rows: int = Field(0, ge=0, description="rows above and below `rows` over which the factor fades out")
     weight: float = Field(0.5, ge=0.0, le=1.0, description="the shared weight at the corner")
