@@ -38,7 +38,7 @@ def test_edge_rise_shortens_the_back_teeth_as_x_squared(attach):
 
 
 def test_edge_rise_must_leave_a_crown():
-    with pytest.raises(ValidationError, match="edge_rise < height"):
+    with pytest.raises(ValidationError, match=r"edge_rise \(.* cm\) must be less than height"):
         _spec(edge_rise=1.2)
     with pytest.raises(ValidationError):
         _spec(edge_rise=-0.1)

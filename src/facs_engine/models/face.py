@@ -141,7 +141,8 @@ class TeethComponent(Strict):
     @model_validator(mode="after")
     def _edge(self) -> "TeethComponent":
         if self.edge_rise >= self.height:
-            raise ValueError("need edge_rise < height")
+            raise ValueError(f"edge_rise ({self.edge_rise:g} cm) must be less than height ({self.height:g} cm): "
+                             "the crowns at the arch's ends would vanish")
         return self
 
 
