@@ -202,6 +202,16 @@ def test_jaw_lip_corner_turns_both_margins_alike(tiny_face):
     assert w1.get(topo.index(3, 0), 0.0) == pytest.approx(w0.get(topo.index(3, 0), 0.0))  # factor 0: unchanged
 
 
+def test_jaw_lip_corner_outside_the_lattice_is_reported(tiny_face):
+    from facs_engine.checks import face_findings
+    from facs_engine.models.face import JawCorner
+
+    n = tiny_face.lattice.shape[0]
+    jaw = tiny_face.jaw.model_copy(update={"lip_corner": JawCorner(rows=(2, n), col_factors=[1.0])})
+    found = dict(face_findings(tiny_face.model_copy(update={"jaw": jaw})))
+    assert f"outside rows 0..{n - 1}" in found[("jaw", "lip_corner", "rows", 1)]
+
+
 def test_face_file_subdivision_is_applied_at_compile(tiny_face):
     refined = type(tiny_face).model_validate({**tiny_face.model_dump(), "subdivision": [{"rows": [1, 6], "levels": 1}]})
     coarse_rig = load_rig(tiny_face, aus=AUS, plugins=BUILTIN)

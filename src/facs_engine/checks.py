@@ -65,6 +65,9 @@ def face_findings(face: FaceRig, actuator_kinds: dict | None = None) -> Iterator
 
     if face.jaw is not None:
         yield from block(("jaw", "block"), face.jaw.block)
+        lc = face.jaw.lip_corner
+        if lc is not None and lc.rows[1] >= n:
+            yield ("jaw", "lip_corner", "rows", 1), f"row {lc.rows[1]} is outside rows 0..{n - 1}"
     for name, blocks in face.skin_materials.items():
         for k, b in enumerate(blocks):
             yield from block(("skin_materials", name, k), b)
