@@ -1,7 +1,9 @@
 """The mandible (paper §2.2): a rotation of the jaw skin block about the jaw axis, faded at the block's edges.
 
 Each jaw vertex turns by ``w * angle`` about the axis, ``w`` in (0, 1] ramping down toward the block's
-edges, so a faded point moves along an arc and keeps its distance to the axis.
+edges, so a faded point moves along an arc and keeps its distance to the axis. At the mouth corners an
+optional ``lip_corner`` blend pulls the weights toward one shared value (:func:`corner_blend`), so the
+lips' margins there turn alike and the open mouth is an oval, not a box.
 """
 
 from __future__ import annotations
