@@ -49,9 +49,9 @@ def corner_blend(rows: np.ndarray, cols: np.ndarray, corner_rows: tuple[int, int
 
     r = np.asarray(rows, dtype=np.float64)
     fold, upper = (r > corner_rows[0]) & (r < corner_rows[1]), r <= corner_rows[0]
-    by_col = np.select([fold, upper], [by_col(fold_col_factors), by_col(upper_col_factors)], by_col(None))
-    off = np.maximum(corner_rows[0] - r, 0.0) + np.maximum(r - corner_rows[1], 0.0)
-    return by_col * np.clip(1.0 - off / (fade_rows + 1), 0.0, 1.0)
+    factor = np.select([fold, upper], [by_col(fold_col_factors), by_col(upper_col_factors)], by_col(None))
+    off = np.maximum(corner_rows[0] - r, 0.0) + np.maximum(r - corner_rows[1], 0.0)  # rows outside corner_rows
+    return factor * np.clip(1.0 - off / (fade_rows + 1), 0.0, 1.0)
 
 
 @dataclass(frozen=True)

@@ -154,9 +154,10 @@ class JawCorner(Strict):
 
     A vertex at (row, col) gets ``w' = (1 - g) w + g weight``, with ``g = col_factors[col]`` inside
     ``rows`` (``fold_col_factors[col]`` in the mouth fold's rows between them, which the teeth are
-    behind; ``upper_col_factors[col]`` in the upper lip, which the upper incisors show under) and fading linearly to 0 over ``fade_rows`` rows above and below them: at the corner
-    (factor 1) the upper and lower lip margins turn by the same angle, so the commissure stays a point,
-    and a factor rising smoothly toward the corner curves the open mouth's lip edges into an oval.
+    behind; ``upper_col_factors[col]`` in the upper lip, which the upper incisors show under), fading
+    linearly to 0 over ``fade_rows`` rows above and below them. At the corner (factor 1) the upper and
+    lower lip margins turn by the same angle, so the commissure stays a point, and a factor rising
+    smoothly toward the corner curves the open mouth's lip edges into an oval.
     """
 
     rows: tuple[Annotated[int, Field(ge=0)], Annotated[int, Field(ge=0)]] = Field(
