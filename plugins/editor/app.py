@@ -688,6 +688,7 @@ class Editor:
             self.overlay.build(s, verts[: s.rig.mesh.n_skin])
             self._overlay_key = key
             self._shown = s.version
+        normals = None  # the views share one mesh and its crease rows: their normals are computed once
         for view, rect in rects.items():
             r = self.renderers[view]
             cam = self.cameras.camera(view, rect[2] / rect[3])
@@ -701,7 +702,9 @@ class Editor:
                     dirty = self._dirty_rect(cam, r, verts, moved, rect[2], rect[3])
             if dirty == ():
                 continue
-            r.set_vertices(verts)
+            if normals is None:
+                normals = r.vertex_normals(verts).copy()
+            r.set_vertices(verts, normals)
             vx, vy, vw, vh = gl_viewport(rect, fh)
             for d in [None] if dirty is None else dirty:
                 r.fbo_scene.scissor = d  # the scene's clear and draws, and the overlay, stay inside

@@ -67,12 +67,28 @@ class Camera:
     def eye(self) -> np.ndarray:
         return np.asarray(self.target, dtype=np.float64) + self.direction() * self.distance
 
+    def _memo(self, key, make: Callable[[], np.ndarray]) -> np.ndarray:
+        """A copy of ``make()``, computed once per camera and key. A drawn frame asks for the same few
+        matrices dozens of times (views, rectangles, picking), and numpy's small-array calls cost
+        ~0.3 ms each time; the fields are frozen, so the matrices never change."""
+        memo = self.__dict__.get("_matrices")
+        if memo is None:
+            memo = {}
+            object.__setattr__(self, "_matrices", memo)  # not a field: equality, hash and replace() ignore it
+        m = memo.get(key)
+        if m is None:
+            m = memo[key] = make()
+        return m.copy()
+
     def view(self) -> np.ndarray:
         """(4, 4) world -> view matrix."""
-        return look_at(self.eye(), np.asarray(self.target, dtype=np.float64), self.up())
+        return self._memo("view", lambda: look_at(self.eye(), np.asarray(self.target, dtype=np.float64), self.up()))
 
     def projection(self, aspect: float) -> np.ndarray:
         """(4, 4) view -> clip matrix for a viewport of ``aspect`` = width / height."""
+        return self._memo(("projection", float(aspect)), lambda: self._projection(float(aspect)))
+
+    def _projection(self, aspect: float) -> np.ndarray:
         near = max(self.distance - 2.5 * self.radius, 0.05 * self.radius, 1e-3)
         far = self.distance + 2.5 * self.radius
         m = np.zeros((4, 4))
@@ -93,7 +109,7 @@ class Camera:
 
     def matrix(self, aspect: float) -> np.ndarray:
         """(4, 4) world -> clip."""
-        return self.projection(aspect) @ self.view()
+        return self._memo(("matrix", float(aspect)), lambda: self.projection(aspect) @ self.view())
 
     def project(self, points: np.ndarray, width: int, height: int) -> np.ndarray:
         """(N, 2) pixel coordinates (x right, y down, pixel centres at +0.5) of (N, 3) world points."""

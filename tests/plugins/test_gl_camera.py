@@ -89,6 +89,21 @@ def test_camera_moves():
     assert persp.projection_toggled().ortho
 
 
+def test_matrices_are_computed_once_and_handed_out_as_copies():
+    cam = Camera(target=(0.0, 1.0, 2.0), yaw=30.0, pitch=10.0, distance=50.0, ortho=False)
+    fresh = look_at(cam.eye(), np.asarray(cam.target, dtype=np.float64), cam.up())
+    first = cam.view()
+    np.testing.assert_array_equal(first, fresh)
+    first[:] = 0.0  # a caller scribbling on its matrix must not change the camera's
+    np.testing.assert_array_equal(cam.view(), fresh)
+    np.testing.assert_array_equal(cam.matrix(1.5), cam.projection(1.5) @ fresh)
+    assert not np.array_equal(cam.projection(1.5), cam.projection(2.0))  # one memo per aspect
+    moved = cam.orbited(10.0, 0.0)  # a new camera: its own matrices
+    assert not np.allclose(moved.view(), fresh)
+    assert moved == Camera(target=cam.target, yaw=40.0, pitch=10.0, distance=50.0, ortho=False)  # the memo is no field
+    assert hash(cam) == hash(Camera(target=(0.0, 1.0, 2.0), yaw=30.0, pitch=10.0, distance=50.0, ortho=False))
+
+
 def test_four_layout_tiles_the_image():
     framing = Framing(np.array([LO, HI, CENTRE]))
     vps = framing.viewports("four", 201, 161)  # odd sizes: the right/bottom tiles take the extra pixel
