@@ -153,7 +153,7 @@ def aligned_width(prefix: bytes, columns: int, precision: int, digits: int) -> i
 def format_aligned(
     prefix: bytes, values: np.ndarray, precision: int, digits: int, out: np.ndarray | None = None
 ) -> np.ndarray:
-    """(N, W) uint8 lines ``prefix   x  -y   z\n`` of (N, K) finite ``values``: every line W bytes long.
+    """(N, W) uint8 lines ``prefix   x  -y   z\\n`` of (N, K) finite ``values``: every line W bytes long.
 
     Each number is fixed-point with ``precision`` decimals, right-aligned in a field of ``digits +
     precision + 3`` bytes (a blank, then blanks, the sign and the integer digits, ``'.'``, the decimals),
